@@ -1,0 +1,1 @@
+namespace artisan { void modeling_placeholder_to_remove(); }

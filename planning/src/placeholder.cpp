@@ -1,0 +1,1 @@
+namespace artisan { void planning_placeholder_to_remove(); }

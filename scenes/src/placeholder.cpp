@@ -1,0 +1,1 @@
+namespace artisan { void scenes_placeholder_to_remove(); }

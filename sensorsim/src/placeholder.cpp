@@ -1,0 +1,1 @@
+namespace artisan { void sensorsim_placeholder_to_remove(); }

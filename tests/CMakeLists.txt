@@ -1,0 +1,25 @@
+include(GoogleTest)
+# One test executable per module: tests/<module>/*_test.cpp -> artisan_<module>_tests.
+function(artisan_module_tests module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(artisan_${module}_tests ${sources})
+  target_link_libraries(artisan_${module}_tests PRIVATE artisan_warnings ${ARGN}
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(artisan_${module}_tests PRIVATE
+    ARTISAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ARTISAN_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  gtest_discover_tests(artisan_${module}_tests DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${module})
+endfunction()
+
+artisan_module_tests(common artisan_common)
+artisan_module_tests(scenes artisan_scenes)
+artisan_module_tests(sensorsim artisan_sensorsim artisan_scenes)
+artisan_module_tests(modeling artisan_modeling)
+artisan_module_tests(twin artisan_twin)
+artisan_module_tests(planning artisan_planning)
+# End-to-end tests: the whole chain against ground truth.
+artisan_module_tests(e2e artisan_sensorsim artisan_modeling artisan_twin artisan_planning)

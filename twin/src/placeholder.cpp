@@ -1,0 +1,1 @@
+namespace artisan { void twin_placeholder_to_remove(); }
