@@ -1,1 +1,0 @@
-namespace artisan { void modeling_placeholder_to_remove(); }

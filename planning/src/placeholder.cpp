@@ -1,1 +1,0 @@
-namespace artisan { void planning_placeholder_to_remove(); }

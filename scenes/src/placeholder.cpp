@@ -1,1 +1,0 @@
-namespace artisan { void scenes_placeholder_to_remove(); }

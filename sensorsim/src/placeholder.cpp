@@ -1,1 +1,0 @@
-namespace artisan { void sensorsim_placeholder_to_remove(); }

@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// The world model: reconstructed primitives with provenance and accept/reject status, and its
+/// JSON file (DESIGN.md "World model file"). Frame W is the frame of the scans it came from.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "artisan/modeling/primitive.h"
+
+namespace artisan::twin {
+
+enum class Status { kCandidate, kAccepted, kRejected };
+
+struct WorldPrimitive {
+  modeling::Primitive primitive;
+  Status status = Status::kCandidate;
+  std::vector<std::string> source_scans;  ///< files the points came from
+};
+
+struct WorldModel {
+  static constexpr int kFormatVersion = 1;
+  std::vector<WorldPrimitive> primitives;
+};
+
+/// Reads a world JSON file; throws artisan::Error naming the file and the problem on any
+/// malformed, unknown-version, NaN or out-of-range content.
+WorldModel loadWorld(const std::filesystem::path& path);
+/// Writes atomically (temporary file, then rename): never a half-written file.
+void saveWorld(const WorldModel& world, const std::filesystem::path& path);
+
+std::string toString(Status status);
+
+}  // namespace artisan::twin

@@ -1,1 +1,0 @@
-namespace artisan { void twin_placeholder_to_remove(); }
