@@ -1,1 +1,44 @@
-int main() { return 0; }
+/// The `artisan` command line: one executable, CLI11 subcommands (DESIGN.md "Command line").
+/// The one catch in the program is here: bad input anywhere becomes a one-line error and a
+/// non-zero exit.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include "artisan/common/error.h"
+#include "command.h"
+
+namespace artisan::cli {
+
+std::vector<CommandRegistration>& commandRegistry() {
+  static std::vector<CommandRegistration> registry;
+  return registry;
+}
+
+std::string sourceDir() { return ARTISAN_SOURCE_DIR; }
+
+}  // namespace artisan::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "artisan: a digital-twin world builder for robots in dangerous interiors.\n"
+      "scene -> sensor -> model -> twin -> plan -> check"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "artisan 0.1.0");
+  auto& registry = artisan::cli::commandRegistry();
+  std::stable_sort(registry.begin(), registry.end(),
+                   [](const auto& a, const auto& b) { return a.order < b.order; });
+  for (const auto& command : registry) command.add(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const artisan::Error& e) {
+    std::fprintf(stderr, "artisan: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "artisan: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
