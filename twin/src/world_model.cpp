@@ -1,0 +1,1 @@
+#include "artisan/twin/world_model.h"
