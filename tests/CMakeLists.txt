@@ -19,7 +19,7 @@ artisan_module_tests(common artisan_common)
 artisan_module_tests(scenes artisan_scenes)
 artisan_module_tests(sensorsim artisan_sensorsim artisan_scenes)
 artisan_module_tests(modeling artisan_modeling)
-artisan_module_tests(twin artisan_twin)
+artisan_module_tests(twin artisan_twin assimp::assimp)
 artisan_module_tests(planning artisan_planning)
 # End-to-end tests: the whole chain against ground truth.
 artisan_module_tests(e2e artisan_sensorsim artisan_modeling artisan_twin artisan_planning)

@@ -1,1 +1,280 @@
 #include "artisan/twin/world_model.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "artisan/common/atomic_file.h"
+#include "artisan/common/error.h"
+
+namespace artisan::twin {
+namespace {
+
+using modeling::CylinderPrimitive;
+using modeling::PlanePrimitive;
+using modeling::Primitive;
+using modeling::QuadricPrimitive;
+using nlohmann::json;
+
+constexpr const char* kFormat = "artisan-world";
+
+json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+/// NaN sigmas are "unknown": written as null, read back as NaN.
+json maybe(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+
+json toJson(const WorldPrimitive& wp) {
+  const Primitive& p = wp.primitive;
+  json j;
+  j["id"] = p.id;
+  if (const auto* cyl = std::get_if<CylinderPrimitive>(&p.shape)) {
+    j["type"] = "cylinder";
+    j["radius"] = cyl->radius_m;
+    j["radius_quadric"] = maybe(cyl->radius_quadric_m);
+    j["axis"] = {{"point", vec3(cyl->axis_point_F)}, {"direction", vec3(cyl->axis_direction_F)}};
+    j["extent"] = json::array({cyl->extent_min_m, cyl->extent_max_m});
+  } else if (const auto* plane = std::get_if<PlanePrimitive>(&p.shape)) {
+    j["type"] = "plane";
+    j["normal"] = vec3(plane->normal_F);
+    j["offset"] = plane->offset_m;
+    json boundary = json::array();
+    for (const auto& q : plane->boundary_F) boundary.push_back(vec3(q));
+    j["boundary"] = boundary;
+  } else {
+    const auto& quadric = std::get<QuadricPrimitive>(p.shape);
+    j["type"] = "quadric";
+    j["coefficients"] =
+        std::vector<double>(quadric.coefficients.data(), quadric.coefficients.data() + 10);
+  }
+  j["fit_rms"] = p.fit_rms_m;
+  j["points"] = p.point_count;
+  j["status"] = toString(wp.status);
+  j["sigma"] = {{"radius", maybe(p.sigma_radius_m)},
+                {"axis_deg", maybe(p.sigma_axis_rad * 180.0 / M_PI)},
+                {"position", maybe(p.sigma_position_m)}};
+  j["source"] = {{"scans", wp.source_scans}, {"region", p.region}};
+  return j;
+}
+
+/// Reads JSON fields with errors that name the file and the JSON path of the bad value.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& where, const std::string& what) const {
+    ARTISAN_THROW(file_, ": ", where, ": ", what);
+  }
+  const json& field(const json& object, const std::string& key, const std::string& where) const {
+    if (!object.is_object()) fail(where, "expected an object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(where, "missing key '" + key + "'");
+    return *it;
+  }
+  double number(const json& value, const std::string& where) const {
+    if (!value.is_number()) fail(where, "expected a number, got " + value.dump());
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(where, "value is not finite");
+    return x;
+  }
+  double optionalNumber(const json& object, const std::string& key,
+                        const std::string& where) const {
+    auto it = object.find(key);
+    if (it == object.end() || it->is_null()) return std::nan("");
+    return number(*it, where + "." + key);
+  }
+  Eigen::Vector3d vector3(const json& value, const std::string& where) const {
+    if (!value.is_array() || value.size() != 3) {
+      fail(where, "expected [x, y, z], got " + value.dump());
+    }
+    return {number(value[0], where + "[0]"), number(value[1], where + "[1]"),
+            number(value[2], where + "[2]")};
+  }
+  Eigen::Vector3d unitVector(const json& value, const std::string& where) const {
+    Eigen::Vector3d v = vector3(value, where);
+    const double norm = v.norm();
+    if (std::abs(norm - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << "expected a unit vector, got norm " << norm;
+      fail(where, msg.str());
+    }
+    return v / norm;
+  }
+  void onlyKeys(const json& object, std::initializer_list<const char*> keys,
+                const std::string& where) const {
+    for (auto it = object.begin(); it != object.end(); ++it) {
+      bool known = false;
+      for (const char* k : keys) known = known || it.key() == k;
+      if (!known) fail(where, "unknown key '" + it.key() + "'");
+    }
+  }
+
+ private:
+  std::string file_;
+};
+
+WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where) {
+  WorldPrimitive wp;
+  Primitive& p = wp.primitive;
+  const json& id = r.field(j, "id", where);
+  if (!id.is_string() || id.get<std::string>().empty()) r.fail(where + ".id", "expected a name");
+  p.id = id.get<std::string>();
+  const json& type = r.field(j, "type", where);
+  const std::string kind = type.is_string() ? type.get<std::string>() : type.dump();
+  if (kind == "cylinder") {
+    r.onlyKeys(j,
+               {"id", "type", "radius", "radius_quadric", "axis", "extent", "fit_rms", "points",
+                "status", "sigma", "source"},
+               where);
+    CylinderPrimitive cyl;
+    cyl.radius_m = r.number(r.field(j, "radius", where), where + ".radius");
+    if (cyl.radius_m <= 0) r.fail(where + ".radius", "radius must be > 0");
+    cyl.radius_quadric_m = r.optionalNumber(j, "radius_quadric", where);
+    const json& axis = r.field(j, "axis", where);
+    cyl.axis_point_F = r.vector3(r.field(axis, "point", where + ".axis"), where + ".axis.point");
+    cyl.axis_direction_F =
+        r.unitVector(r.field(axis, "direction", where + ".axis"), where + ".axis.direction");
+    const json& extent = r.field(j, "extent", where);
+    if (!extent.is_array() || extent.size() != 2) r.fail(where + ".extent", "expected [t0, t1]");
+    cyl.extent_min_m = r.number(extent[0], where + ".extent[0]");
+    cyl.extent_max_m = r.number(extent[1], where + ".extent[1]");
+    if (cyl.extent_max_m < cyl.extent_min_m) r.fail(where + ".extent", "t1 < t0");
+    p.shape = cyl;
+  } else if (kind == "plane") {
+    r.onlyKeys(j,
+               {"id", "type", "normal", "offset", "boundary", "fit_rms", "points", "status",
+                "sigma", "source"},
+               where);
+    PlanePrimitive plane;
+    plane.normal_F = r.unitVector(r.field(j, "normal", where), where + ".normal");
+    plane.offset_m = r.number(r.field(j, "offset", where), where + ".offset");
+    if (auto it = j.find("boundary"); it != j.end()) {
+      if (!it->is_array()) r.fail(where + ".boundary", "expected an array of points");
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        plane.boundary_F.push_back(
+            r.vector3((*it)[i], where + ".boundary[" + std::to_string(i) + "]"));
+      }
+    }
+    p.shape = plane;
+  } else if (kind == "quadric") {
+    r.onlyKeys(j, {"id", "type", "coefficients", "fit_rms", "points", "status", "sigma", "source"},
+               where);
+    QuadricPrimitive quadric;
+    const json& c = r.field(j, "coefficients", where);
+    if (!c.is_array() || c.size() != 10) r.fail(where + ".coefficients", "expected 10 numbers");
+    for (int i = 0; i < 10; ++i) {
+      quadric.coefficients[i] = r.number(c[i], where + ".coefficients");
+    }
+    p.shape = quadric;
+  } else {
+    r.fail(where + ".type", "unknown primitive type '" + kind + "'");
+  }
+  if (auto it = j.find("fit_rms"); it != j.end()) {
+    p.fit_rms_m = r.number(*it, where + ".fit_rms");
+    if (p.fit_rms_m < 0) r.fail(where + ".fit_rms", "must be >= 0");
+  }
+  if (auto it = j.find("points"); it != j.end()) {
+    if (!it->is_number_unsigned()) r.fail(where + ".points", "expected a count >= 0");
+    p.point_count = it->get<std::size_t>();
+  }
+  if (auto it = j.find("status"); it != j.end()) {
+    const std::string s = it->is_string() ? it->get<std::string>() : it->dump();
+    if (s == "candidate") {
+      wp.status = Status::kCandidate;
+    } else if (s == "accepted") {
+      wp.status = Status::kAccepted;
+    } else if (s == "rejected") {
+      wp.status = Status::kRejected;
+    } else {
+      r.fail(where + ".status", "unknown status '" + s + "' (candidate|accepted|rejected)");
+    }
+  }
+  if (auto it = j.find("sigma"); it != j.end() && it->is_object()) {
+    p.sigma_radius_m = r.optionalNumber(*it, "radius", where + ".sigma");
+    p.sigma_axis_rad = r.optionalNumber(*it, "axis_deg", where + ".sigma") * M_PI / 180.0;
+    p.sigma_position_m = r.optionalNumber(*it, "position", where + ".sigma");
+  }
+  if (auto it = j.find("source"); it != j.end() && it->is_object()) {
+    if (auto scans = it->find("scans"); scans != it->end() && scans->is_array()) {
+      for (const auto& s : *scans) {
+        if (!s.is_string()) r.fail(where + ".source.scans", "expected file names");
+        wp.source_scans.push_back(s.get<std::string>());
+      }
+    }
+    if (auto region = it->find("region"); region != it->end() && region->is_number_integer()) {
+      p.region = region->get<int>();
+    }
+  }
+  return wp;
+}
+
+}  // namespace
+
+std::string toString(Status status) {
+  switch (status) {
+    case Status::kCandidate:
+      return "candidate";
+    case Status::kAccepted:
+      return "accepted";
+    case Status::kRejected:
+      return "rejected";
+  }
+  return "candidate";
+}
+
+std::string worldToJsonString(const WorldModel& world) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = WorldModel::kFormatVersion;
+  j["units"] = "m";
+  json primitives = json::array();
+  for (const auto& p : world.primitives) primitives.push_back(toJson(p));
+  j["primitives"] = primitives;
+  return j.dump(1);
+}
+
+WorldModel worldFromJsonString(const std::string& text, const std::string& file) {
+  const Reader r(file);
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    ARTISAN_THROW(file, ": not valid JSON (byte ", e.byte, ")");
+  }
+  if (!j.is_object()) r.fail("top level", "expected a JSON object");
+  const json& format = r.field(j, "format", "top level");
+  if (format != kFormat) r.fail("format", "expected \"artisan-world\", got " + format.dump());
+  const json& version = r.field(j, "version", "top level");
+  if (!version.is_number_integer()) r.fail("version", "expected an integer");
+  if (version.get<int>() > WorldModel::kFormatVersion) {
+    r.fail("version", "version " + version.dump() + " is newer than this artisan reads (" +
+                          std::to_string(WorldModel::kFormatVersion) + ")");
+  }
+  if (version.get<int>() < 1) r.fail("version", "unknown version " + version.dump());
+  if (auto it = j.find("units"); it != j.end() && *it != "m") {
+    r.fail("units", "expected \"m\", got " + it->dump());
+  }
+  r.onlyKeys(j, {"format", "version", "units", "primitives"}, "top level");
+  const json& primitives = r.field(j, "primitives", "top level");
+  if (!primitives.is_array()) r.fail("primitives", "expected an array");
+  WorldModel world;
+  for (std::size_t i = 0; i < primitives.size(); ++i) {
+    world.primitives.push_back(fromJson(r, primitives[i], "primitives[" + std::to_string(i) + "]"));
+  }
+  return world;
+}
+
+WorldModel loadWorld(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  ARTISAN_THROW_UNLESS(in.good(), path.string(), ": cannot open world file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return worldFromJsonString(text.str(), path.string());
+}
+
+void saveWorld(const WorldModel& world, const std::filesystem::path& path) {
+  const std::string text = worldToJsonString(world);
+  writeFileAtomically(path, [&](std::ostream& out) { out << text << '\n'; });
+}
+
+}  // namespace artisan::twin

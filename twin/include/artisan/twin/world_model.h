@@ -32,4 +32,8 @@ void saveWorld(const WorldModel& world, const std::filesystem::path& path);
 
 std::string toString(Status status);
 
+/// The JSON text of a world model, and back (`file` names the source in error messages).
+std::string worldToJsonString(const WorldModel& world);
+WorldModel worldFromJsonString(const std::string& text, const std::string& file);
+
 }  // namespace artisan::twin
