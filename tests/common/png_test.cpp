@@ -1,0 +1,37 @@
+#include "artisan/common/png.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "artisan/common/error.h"
+
+namespace artisan {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(Png, GrayAndRgbRoundTrip) {
+  const fs::path dir = fs::temp_directory_path() / ("artisan_png_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  constexpr int kWidth = 5, kHeight = 3;
+  std::vector<std::uint8_t> gray(kWidth * kHeight), rgb(kWidth * kHeight * 3);
+  for (std::size_t i = 0; i < gray.size(); ++i) gray[i] = static_cast<std::uint8_t>(i * 17);
+  for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(255 - i * 5);
+  writePngGray8(dir / "g.png", kWidth, kHeight, gray);
+  writePngRgb8(dir / "c.png", kWidth, kHeight, rgb);
+  const Image8 g = readPng8(dir / "g.png");
+  EXPECT_EQ(g.width, kWidth);
+  EXPECT_EQ(g.height, kHeight);
+  EXPECT_EQ(g.channels, 1);
+  EXPECT_EQ(g.pixels, gray);
+  const Image8 c = readPng8(dir / "c.png");
+  EXPECT_EQ(c.channels, 3);
+  EXPECT_EQ(c.pixels, rgb);
+  EXPECT_THROW(writePngGray8(dir / "bad.png", kWidth, kHeight + 1, gray), Error);
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace artisan
