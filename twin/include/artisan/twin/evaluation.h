@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// Scoring a reconstructed world model against a ground-truth scene (`artisan eval`): each true
+/// cylinder (pipes, tanks, any capped or open cylinder) is matched to at most one reconstructed
+/// cylinder, and the radius error, axis angle error and axis offset are reported.
+///
+/// Matching rule (greedy, best offset first): a reconstructed cylinder matches a true one when
+/// their axes are within `max_axis_angle_rad` and the reconstructed axis, at the middle of its
+/// extent, lies within max(`max_axis_offset_m`, `max_axis_offset_radius_fraction` * r_true) of
+/// the true axis line, and the middle lies within the true cylinder's length (plus that same
+/// tolerance). Reconstructed cylinders that match nothing are false cylinders.
+
+#include <string>
+#include <vector>
+
+#include "artisan/scenes/scene.h"
+#include "artisan/twin/world_model.h"
+
+namespace artisan::twin {
+
+struct EvaluationParams {
+  double max_axis_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;  ///< (0, pi/2]
+  double max_axis_offset_m = 0.05;                                    ///< > 0
+  double max_axis_offset_radius_fraction = 0.5;                       ///< >= 0
+  /// A true cylinder counts as visible when at least this many pixels of the label image hit
+  /// it (only used when pixel counts are given).
+  int min_visible_pixels = 30;
+};
+
+struct CylinderMatch {
+  int truth_object = -1;  ///< index into scene.objects
+  std::string truth_name;
+  scenes::Role role = scenes::Role::kOther;
+  double true_radius_m = 0.0;
+  int visible_pixels = -1;  ///< -1 when unknown
+  bool visible = true;
+  int primitive = -1;  ///< index into world.primitives, -1 when not found
+  std::string primitive_id;
+  double radius_m = 0.0;
+  double radius_quadric_m = 0.0;
+  double radius_error_m = 0.0;  ///< recovered - true
+  double axis_angle_error_rad = 0.0;
+  double axis_offset_m = 0.0;
+};
+
+struct EvaluationReport {
+  std::vector<CylinderMatch> cylinders;  ///< one per true cylinder
+  std::vector<int> false_cylinders;      ///< indices into world.primitives
+  int true_cylinders_visible = 0;
+  int true_cylinders_found = 0;  ///< among the visible ones
+};
+
+/// `visible_pixels_per_object`, when non-empty, has one count per scene object (how many
+/// pixels of the scan's label image hit it) and decides which true cylinders are visible.
+EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
+                                   const std::vector<int>& visible_pixels_per_object = {},
+                                   const EvaluationParams& params = {});
+
+}  // namespace artisan::twin
