@@ -35,3 +35,26 @@ TEST(Png, GrayAndRgbRoundTrip) {
 
 }  // namespace
 }  // namespace artisan
+
+#include "artisan/common/pgm.h"
+
+namespace artisan {
+namespace {
+
+TEST(Pgm, SixteenBitRoundTripAndTruncation) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("artisan_pgm_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::vector<std::uint16_t> values = {0, 1, 255, 256, 65535, 12345};
+  writePgm16(dir / "l.pgm", 3, 2, values);
+  const Pgm16 back = readPgm(dir / "l.pgm");
+  EXPECT_EQ(back.width, 3);
+  EXPECT_EQ(back.height, 2);
+  EXPECT_EQ(back.values, values);
+  std::filesystem::resize_file(dir / "l.pgm", std::filesystem::file_size(dir / "l.pgm") - 1);
+  EXPECT_THROW(readPgm(dir / "l.pgm"), Error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace artisan
