@@ -19,7 +19,7 @@ struct Ray {
 
 /// The first intersection of a ray with a shape, in the frame the ray was given in.
 struct ShapeHit {
-  double t = 0.0;                              ///< ray parameter (metres along a unit ray)
+  double t = 0.0;                                     ///< ray parameter (metres along a unit ray)
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< unit surface normal, facing the ray
 };
 

@@ -19,8 +19,8 @@ namespace artisan::scenes {
 enum class Role { kStructure, kPipe, kTank, kPump, kValve, kGrating, kFloor, kControlBox, kOther };
 
 struct Material {
-  double albedo = 0.5;                              ///< diffuse reflectance at the laser, [0, 1]
-  Eigen::Vector3d color_rgb{0.7, 0.7, 0.7};         ///< render colour, each channel [0, 1]
+  double albedo = 0.5;                       ///< diffuse reflectance at the laser, [0, 1]
+  Eigen::Vector3d color_rgb{0.7, 0.7, 0.7};  ///< render colour, each channel [0, 1]
 };
 
 /// A rectangle in O's xy plane, centred at O, normal +z_O. One-sided for nothing: both faces
@@ -60,6 +60,7 @@ struct TorusSegment {
 /// A triangle mesh loaded through assimp, vertices in O (already scaled).
 struct TriangleMesh {
   std::string path;                      ///< where it was loaded from, for messages
+  Eigen::Vector3d scale{1.0, 1.0, 1.0};  ///< per-axis scale applied to the file's vertices
   std::vector<Eigen::Vector3d> vertices_O;
   std::vector<Eigen::Vector3i> triangles;
 };
