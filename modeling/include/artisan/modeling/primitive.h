@@ -43,11 +43,11 @@ using PrimitiveShape = std::variant<PlanePrimitive, CylinderPrimitive, QuadricPr
 
 /// One primitive and the evidence behind it.
 struct Primitive {
-  std::string id;         ///< "pl-1", "cyl-3", "quad-2"
+  std::string id;  ///< "pl-1", "cyl-3", "quad-2"
   PrimitiveShape shape;
   double fit_rms_m = 0.0;  ///< RMS of the point residuals of the final fit, metres
   std::size_t point_count = 0;
-  int region = -1;        ///< label of the segmented region it came from
+  int region = -1;  ///< label of the segmented region it came from
   /// 1-sigma uncertainties where the fit provides them (NaN when unknown).
   double sigma_radius_m = std::numeric_limits<double>::quiet_NaN();
   double sigma_axis_rad = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,103 @@
+#pragma once
+/// @file
+/// Stage 6 (paper section IV.F): primitives from the quadric patches. Each patch is classified
+/// as a plane, a cylinder or an unclassified quadric. A cylinder's axis comes from the
+/// eigen-structure of the quadric's 3x3 part and its radius from the quadric parameters (the
+/// paper's estimate, kept as radius_quadric_m), then a geometric refinement: a
+/// Levenberg-Marquardt fit (Eigen's unsupported NonLinearOptimization) of the residuals along
+/// each ray from the sensor origin, the maximum-likelihood estimate for range noise, with a
+/// Huber loss by iteratively reweighting.
+///
+/// Expected failures are results: a candidate that fails a test is reported in `rejected` with
+/// its reason; no primitive ever carries NaN parameters.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "artisan/modeling/mesh.h"
+#include "artisan/modeling/primitive.h"
+#include "artisan/modeling/segmentation.h"
+
+namespace artisan::modeling {
+
+enum class CylinderRefinement {
+  kNone,        ///< keep the quadric-derived cylinder
+  kOrthogonal,  ///< residual = distance to the axis - radius
+  kAlongRay,    ///< residual = measured range - range of the ray's hit (ML for range noise)
+};
+
+struct ExtractionParams {
+  std::size_t min_plane_points = 30;     ///< fewer points: no plane (range >= 3)
+  std::size_t min_cylinder_points = 30;  ///< fewer points: no cylinder (range >= 9)
+  /// Regions smaller than this are dropped silently (noise specks), not reported as rejected.
+  std::size_t min_reported_points = 15;
+  /// Quadric eigen test for a cylinder: |lambda_axis| / |lambda_max| below this. Range (0, 1).
+  double max_axis_eigen_ratio = 0.3;
+  /// The two cross-section eigenvalues: same sign and min/max above this. Range (0, 1].
+  double min_cross_section_ratio = 0.2;
+  double min_radius_m = 0.005;  ///< > 0
+  double max_radius_m = 2.0;    ///< > min_radius_m: "radius absurd" beyond
+  /// Smallest visible arc of the cross-section (largest angular gap subtracted), radians.
+  double min_arc_rad = 0.6;
+  /// Smallest axial extent relative to the radius (a ring is not a pipe). Range >= 0.
+  double min_length_over_radius = 1.0;
+  /// The refined cylinder must explain the points: RMS residual <= this many sigma. > 0.
+  double max_cylinder_rms_sigma = 3.0;
+  /// ... and better than the plane through the same points by this factor (RMS ratio). (0, 1].
+  double max_cylinder_to_plane_rms = 0.8;
+  /// A non-flat region whose plane RMS is within this many vertex sigmas
+  /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
+  double max_plane_rms_sigma = 2.0;
+  CylinderRefinement refinement = CylinderRefinement::kAlongRay;
+  /// Huber threshold of the refinement, in sigma. > 0.
+  double huber_sigma = 2.0;
+  int max_iterations = 100;  ///< LM iterations per reweighting round, >= 1
+  QuadricNormalization normalization = QuadricNormalization::kTaubin;
+};
+
+struct RejectedCandidate {
+  int region = -1;     ///< quadric region label
+  std::string kind;    ///< "plane", "cylinder"
+  std::string reason;  ///< e.g. "arc too short: 0.31 rad < 0.6 rad"
+  std::size_t point_count = 0;
+};
+
+struct Extraction {
+  std::vector<Primitive> primitives;
+  std::vector<RejectedCandidate> rejected;
+};
+
+/// Classifies each quadric region of `quadrics` and fits its primitive. Tests use the mesh's
+/// noise (mesh.sigma_m). When `unsmoothed` (the averaged image before spatial smoothing, same
+/// pixel grid) is given, cylinders are refined on its points (smoothing flattens curvature)
+/// with its noise `unsmoothed_sigma_m`.
+Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& quadrics,
+                             const ExtractionParams& params, const RangeImage* unsmoothed = nullptr,
+                             double unsmoothed_sigma_m = 0.0);
+
+/// A cylinder fit to points seen from `p_FS`, for callers and tests.
+struct CylinderFitResult {
+  bool ok = false;
+  std::string reason;  ///< why not, when !ok
+  CylinderPrimitive cylinder;
+  double rms_m = 0.0;    ///< RMS of the final residuals (the refinement's kind)
+  double arc_rad = 0.0;  ///< visible arc of the cross-section
+  double sigma_radius_m = 0.0;
+  double sigma_axis_rad = 0.0;
+  double sigma_position_m = 0.0;
+};
+
+/// Cylinder fit of `points_F` seen from the sensor origin p_FS. The general quadric is fitted
+/// first; when its eigen-structure is a cylinder (one near-zero eigenvalue, two of one sign)
+/// its radius is cylinder.radius_quadric_m (the paper's estimate; NaN otherwise). The
+/// refinement starts from a circle fit about each axis candidate, the quadric's
+/// smallest-|eigenvalue| direction and, when `normals_F` is given, the direction most
+/// perpendicular to the surface normals (robust when the partial-view quadric is not a
+/// cylinder at high noise), and keeps the lowest RMS.
+CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points_F,
+                              const Eigen::Vector3d& p_FS, double sigma_m,
+                              const ExtractionParams& params,
+                              const std::vector<Eigen::Vector3d>* normals_F = nullptr);
+
+}  // namespace artisan::modeling

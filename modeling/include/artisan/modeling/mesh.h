@@ -1,0 +1,60 @@
+#pragma once
+/// @file
+/// Stage 3 (paper section IV.C): the surface mesh from the pixel grid. Neighbouring pixels are
+/// connected when their 3-D distance is below a threshold that scales with range and with the
+/// angle between their two rays (measured from the data, so any organized scan works), which
+/// keeps range discontinuities open.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "artisan/modeling/range_image.h"
+
+namespace artisan::modeling {
+
+struct MeshParams {
+  /// 8-neighbour (true) or 4-neighbour (false) connectivity. Default 8.
+  bool eight_connected = true;
+  /// Connect p, q when |p - q| < spacing_factor * range * angle(ray_p, ray_q)
+  /// + sigma_factor * sigma. spacing_factor 4 admits surfaces up to 76 deg incidence.
+  double spacing_factor = 4.0;  ///< > 0
+  double sigma_factor = 3.0;    ///< >= 0
+};
+
+/// Neighbour k of pixel (r, c) is (r + kMeshDr[k], c + kMeshDc[k]); k and k+4 are opposite.
+inline constexpr std::array<int, 8> kMeshDr = {0, 1, 1, 1, 0, -1, -1, -1};
+inline constexpr std::array<int, 8> kMeshDc = {1, 1, 0, -1, -1, -1, 0, 1};
+
+/// A mesh on the pixel grid: one vertex per valid pixel.
+struct GridMesh {
+  int width = 0;
+  int height = 0;
+  std::vector<Eigen::Vector3d> p_FP;  ///< vertex per pixel, metres in F (NaN = none)
+  std::vector<std::uint8_t> links;    ///< bit k set: connected to neighbour k
+  /// Unit normal per vertex from its 1-ring (towards the sensor), NaN when the ring is
+  /// degenerate (fewer than 2 neighbours).
+  std::vector<Eigen::Vector3d> normal_F;
+  Eigen::Vector3d p_FS = Eigen::Vector3d::Zero();  ///< sensor origin
+  /// Range noise of the averaged (unsmoothed) image, metres: the unit of the segmentation
+  /// thresholds (smoothing correlates neighbouring vertices, so fit-error increments of the
+  /// smoothed vertices scale with this sigma, not with the vertices' own smaller sigma).
+  double sigma_m = 0.0;
+  /// Noise of the vertices themselves (sigma_m times the smoothing's noise_scale), metres.
+  double vertex_sigma_m = 0.0;
+
+  [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * height; }
+  [[nodiscard]] std::size_t index(int row, int col) const {
+    return static_cast<std::size_t>(row) * width + col;
+  }
+  [[nodiscard]] bool vertex(std::size_t i) const { return std::isfinite(p_FP[i].x()); }
+  [[nodiscard]] bool linked(std::size_t i, int k) const { return (links[i] >> k) & 1U; }
+  [[nodiscard]] std::size_t edgeCount() const;
+};
+
+/// Builds the grid mesh of a range image whose noise is sigma_m.
+GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& params);
+
+}  // namespace artisan::modeling

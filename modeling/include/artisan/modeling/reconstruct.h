@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// The modeling chain of "Sensor-based interior modeling" (the paper in ../shared/seeds), one
+/// entry point: frames from one pose -> ROI -> temporal averaging -> spatial smoothing -> grid
+/// mesh -> planar regions -> quadric regions -> primitives.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "artisan/common/organized_scan.h"
+#include "artisan/modeling/extraction.h"
+#include "artisan/modeling/mesh.h"
+#include "artisan/modeling/range_image.h"
+#include "artisan/modeling/segmentation.h"
+
+namespace artisan::modeling {
+
+struct ReconstructionParams {
+  RoiParams roi;
+  TemporalAveragingParams averaging;
+  NoiseEstimationParams noise;
+  /// Range noise sigma of the averaged image, metres. <= 0 (default): estimated from the data
+  /// (estimateRangeNoise). Set it when the sensor's noise is known.
+  double sigma_m = 0.0;
+  SpatialSmoothingParams smoothing;
+  MeshParams mesh;
+  PlanarSegmentationParams planar;
+  QuadricSegmentationParams quadric;
+  ExtractionParams extraction;
+};
+
+struct StageTiming {
+  std::string stage;
+  double seconds = 0.0;
+};
+
+struct ModelResult {
+  std::vector<Primitive> primitives;
+  std::vector<RejectedCandidate> rejected;
+  /// Per pixel of the ROI (roi.rows x roi.cols, row-major): planar and quadric region labels,
+  /// -1 where no mesh vertex. Primitive::region refers to quadric_labels.
+  PixelRect roi;
+  std::vector<int> planar_labels;
+  std::vector<int> quadric_labels;
+  double sigma_m = 0.0;           ///< noise of the averaged ranges (estimated or given)
+  double sigma_smoothed_m = 0.0;  ///< noise after smoothing (the segmentation's unit)
+  std::size_t mesh_vertices = 0;
+  std::size_t mesh_edges = 0;
+  std::size_t planar_regions = 0;
+  std::size_t quadric_regions = 0;
+  std::vector<StageTiming> timings;
+  // Intermediate products, for debug images and tests.
+  RangeImage smoothed;
+  GridMesh mesh;
+};
+
+/// Runs the whole chain. Throws artisan::Error on bad input (no frames, mismatched frames,
+/// ROI outside the image, out-of-range parameters).
+ModelResult reconstruct(const std::vector<OrganizedScan>& frames_same_pose,
+                        const ReconstructionParams& params);
+
+/// An 8-bit RGB picture (row-major, 3 bytes per pixel), for --debug-dir.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+
+/// Debug pictures of the stages: "smoothed_range" (gray, near = bright), "mesh" (vertices
+/// shaded by their number of mesh links, black where no vertex), "planar_regions",
+/// "quadric_regions" (a colour per label; cylinders' regions saturated, planes lighter).
+struct DebugImage {
+  std::string name;
+  RgbImage image;
+};
+std::vector<DebugImage> debugImages(const ModelResult& result);
+
+}  // namespace artisan::modeling

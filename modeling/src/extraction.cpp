@@ -1,0 +1,519 @@
+#include "artisan/modeling/extraction.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
+
+#include "artisan/common/error.h"
+
+namespace artisan::modeling {
+
+namespace {
+
+std::string format(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
+}
+
+/// Any unit vector perpendicular to `a`.
+Eigen::Vector3d perpendicular(const Eigen::Vector3d& a) {
+  const Eigen::Vector3d t =
+      std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  return a.cross(t).normalized();
+}
+
+struct CylinderModel {
+  Eigen::Vector3d point;
+  Eigen::Vector3d axis;
+  double radius;
+};
+
+/// Parameters x = [alpha beta s t radius] about an initial axis a0 with basis e1, e2:
+/// axis = normalize(a0 + alpha e1 + beta e2), point = c0 + s e1 + t e2.
+struct CylinderParametrization {
+  Eigen::Vector3d a0, e1, e2, c0;
+  [[nodiscard]] CylinderModel model(const Eigen::VectorXd& x) const {
+    return {c0 + x(2) * e1 + x(3) * e2, (a0 + x(0) * e1 + x(1) * e2).normalized(), x(4)};
+  }
+};
+
+struct CylinderFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+
+  const std::vector<Eigen::Vector3d>* points = nullptr;
+  const std::vector<double>* sqrt_weights = nullptr;
+  Eigen::Vector3d origin;
+  CylinderParametrization param;
+  CylinderRefinement mode = CylinderRefinement::kAlongRay;
+
+  [[nodiscard]] int inputs() const { return 5; }
+  [[nodiscard]] int values() const { return static_cast<int>(points->size()); }
+
+  [[nodiscard]] double residual(const CylinderModel& m, const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d d = p - m.point;
+    const Eigen::Vector3d d_perp = d - d.dot(m.axis) * m.axis;
+    if (mode == CylinderRefinement::kOrthogonal) return d_perp.norm() - m.radius;
+    const Eigen::Vector3d ray = p - origin;
+    const double rho = ray.norm();
+    const Eigen::Vector3d u = ray / rho;
+    const Eigen::Vector3d u_perp = u - u.dot(m.axis) * m.axis;
+    const Eigen::Vector3d w = origin - m.point;
+    const Eigen::Vector3d w_perp = w - w.dot(m.axis) * m.axis;
+    const double a = u_perp.squaredNorm();
+    if (a < 1e-10) return d_perp.norm() - m.radius;  // ray along the axis
+    const double b = 2.0 * w_perp.dot(u_perp);
+    const double c = w_perp.squaredNorm() - m.radius * m.radius;
+    const double disc = b * b - 4.0 * a * c;
+    const double t_closest = -b / (2.0 * a);
+    if (disc >= 0.0) return rho - (t_closest - std::sqrt(disc) / (2.0 * a));
+    // The ray misses: continuous at tangency, growing with the miss distance.
+    const double miss = (w_perp + t_closest * u_perp).norm() - m.radius;
+    return rho - t_closest + miss / std::sqrt(a);
+  }
+
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
+    const CylinderModel m = param.model(x);
+    for (std::size_t i = 0; i < points->size(); ++i) {
+      f(static_cast<Eigen::Index>(i)) = (*sqrt_weights)[i] * residual(m, (*points)[i]);
+    }
+    return 0;
+  }
+};
+
+double visibleArc(const std::vector<Eigen::Vector3d>& points, const CylinderModel& m) {
+  const Eigen::Vector3d e1 = perpendicular(m.axis);
+  const Eigen::Vector3d e2 = m.axis.cross(e1);
+  std::vector<double> angles;
+  angles.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d d = p - m.point;
+    angles.push_back(std::atan2(d.dot(e2), d.dot(e1)));
+  }
+  std::sort(angles.begin(), angles.end());
+  double max_gap = angles.front() + 2 * std::numbers::pi - angles.back();
+  for (std::size_t i = 1; i < angles.size(); ++i) {
+    max_gap = std::max(max_gap, angles[i] - angles[i - 1]);
+  }
+  return 2 * std::numbers::pi - max_gap;
+}
+
+CylinderFitResult reject(std::string reason) {
+  CylinderFitResult r;
+  r.reason = std::move(reason);
+  return r;
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise.
+std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> hull(2 * p.size());
+  std::size_t k = 0;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  for (const auto& q : p) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q) <= 0) --k;
+    hull[k++] = q;
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
+    hull[k++] = p[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+}  // namespace
+
+namespace {
+
+/// Circle through the points projected on the plane perpendicular to `axis` (Kasa's algebraic
+/// fit), as the initial guess of the refinement.
+std::optional<CylinderModel> circleInit(const std::vector<Eigen::Vector3d>& points,
+                                        const Eigen::Vector3d& centroid,
+                                        const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d e1 = perpendicular(axis);
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d atb = Eigen::Vector3d::Zero();
+  for (const auto& p : points) {
+    const Eigen::Vector3d d = p - centroid;
+    const double u = d.dot(e1);
+    const double v = d.dot(e2);
+    const Eigen::Vector3d row(2 * u, 2 * v, 1.0);
+    ata.noalias() += row * row.transpose();
+    atb += row * (u * u + v * v);
+  }
+  const Eigen::Vector3d x = ata.ldlt().solve(atb);
+  const double r2 = x(2) + x(0) * x(0) + x(1) * x(1);
+  if (!x.allFinite() || !(r2 > 0)) return std::nullopt;
+  return CylinderModel{centroid + x(0) * e1 + x(1) * e2, axis, std::sqrt(r2)};
+}
+
+struct Refined {
+  Eigen::VectorXd x;
+  CylinderFunctor functor;
+  std::vector<double> sqrt_w;
+  double rms = std::numeric_limits<double>::infinity();
+};
+
+Refined refine(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p_FS,
+               const CylinderModel& init, const ExtractionParams& params) {
+  Refined out;
+  const std::size_t n = points.size();
+  out.sqrt_w.assign(n, 1.0);
+  out.functor.points = &points;
+  out.functor.origin = p_FS;
+  out.functor.mode = params.refinement == CylinderRefinement::kNone ? CylinderRefinement::kAlongRay
+                                                                    : params.refinement;
+  out.functor.param.a0 = init.axis;
+  out.functor.param.e1 = perpendicular(init.axis);
+  out.functor.param.e2 = init.axis.cross(out.functor.param.e1);
+  out.functor.param.c0 = init.point;
+  out.x = Eigen::VectorXd::Zero(5);
+  out.x(4) = init.radius;
+  return out;
+}
+
+void runRefinement(Refined& r, double sigma_m, const ExtractionParams& params) {
+  const std::size_t n = r.functor.points->size();
+  r.functor.sqrt_weights = &r.sqrt_w;
+  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
+  if (params.refinement != CylinderRefinement::kNone) {
+    Eigen::NumericalDiff<CylinderFunctor> numeric(r.functor);
+    for (int round = 0; round < 3; ++round) {
+      Eigen::LevenbergMarquardt<Eigen::NumericalDiff<CylinderFunctor>> lm(numeric);
+      lm.parameters.maxfev = params.max_iterations * 6;
+      lm.minimize(r.x);
+      if (!r.x.allFinite()) return;
+      const CylinderModel m = r.functor.param.model(r.x);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double res = std::abs(r.functor.residual(m, (*r.functor.points)[i]));
+        r.sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
+      }
+    }
+  }
+  const CylinderModel m = r.functor.param.model(r.x);
+  double sum_sq = 0;
+  for (const auto& p : *r.functor.points) {
+    const double res = r.functor.residual(m, p);
+    sum_sq += res * res;
+  }
+  r.rms = std::sqrt(sum_sq / static_cast<double>(n));
+  if (!std::isfinite(r.rms)) r.rms = std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
+                              const Eigen::Vector3d& p_FS, double sigma_m,
+                              const ExtractionParams& params,
+                              const std::vector<Eigen::Vector3d>* normals_F) {
+  const std::size_t n = points.size();
+  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
+    return reject("too few points: " + std::to_string(n) + " < " +
+                  std::to_string(params.min_cylinder_points));
+  }
+  MomentFrame frame;
+  for (const auto& p : points) frame.origin_F += p;
+  frame.origin_F /= static_cast<double>(n);
+  double ss = 0;
+  for (const auto& p : points) ss += (p - frame.origin_F).squaredNorm();
+  frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(n)), 1e-9);
+  QuadricMoments qm;
+  for (const auto& p : points) qm.add(frame.toLocal(p));
+  const QuadricFit quadric = qm.fit(frame, params.normalization);
+  if (!quadric.ok) return reject("quadric fit failed");
+  const auto& q = quadric.coefficients_F;
+  Eigen::Matrix3d a;
+  a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
+  const Eigen::Vector3d b(q(6), q(7), q(8));
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  int order[3] = {0, 1, 2};
+  std::sort(order, order + 3, [&](int i, int j) {
+    return std::abs(eig.eigenvalues()(i)) < std::abs(eig.eigenvalues()(j));
+  });
+  const double l_axis = eig.eigenvalues()(order[0]);
+  double l1 = eig.eigenvalues()(order[1]);
+  double l2 = eig.eigenvalues()(order[2]);
+  const Eigen::Vector3d quadric_axis = eig.eigenvectors().col(order[0]).normalized();
+
+  CylinderFitResult out;
+  // The paper's estimate: the quadric's own cylinder, when its eigen-structure is one.
+  std::string quadric_reason;
+  out.cylinder.radius_quadric_m = std::numeric_limits<double>::quiet_NaN();
+  if (!(std::abs(l2) > 0.0)) {
+    quadric_reason = "quadric has no quadratic part (a plane)";
+  } else if (l1 * l2 <= 0.0) {
+    quadric_reason = "quadric not cylindrical: cross-section eigenvalues of opposite sign (" +
+                     format(l1) + ", " + format(l2) + ")";
+  } else if (std::abs(l_axis) / std::abs(l2) > params.max_axis_eigen_ratio) {
+    quadric_reason = "quadric not cylindrical: axis eigenvalue ratio " +
+                     format(std::abs(l_axis) / std::abs(l2)) + " > " +
+                     format(params.max_axis_eigen_ratio);
+  } else if (std::abs(l1) / std::abs(l2) < params.min_cross_section_ratio) {
+    quadric_reason = "quadric not cylindrical: cross-section eigenvalue ratio " +
+                     format(std::abs(l1) / std::abs(l2)) + " < " +
+                     format(params.min_cross_section_ratio);
+  } else {
+    const double sign = l2 > 0 ? 1.0 : -1.0;
+    l1 *= sign;
+    l2 *= sign;
+    const Eigen::Vector3d v1 = eig.eigenvectors().col(order[1]);
+    const Eigen::Vector3d v2 = eig.eigenvectors().col(order[2]);
+    const Eigen::Vector3d bs = sign * b;
+    const Eigen::Vector3d x0 = -0.5 * (v1.dot(bs) / l1 * v1 + v2.dot(bs) / l2 * v2);
+    const double r2 = -sign * evaluateQuadric(q, x0) / (0.5 * (l1 + l2));
+    if (r2 > 0.0 && std::isfinite(r2)) {
+      out.cylinder.radius_quadric_m = std::sqrt(r2);
+    } else {
+      quadric_reason = "quadric is an imaginary cylinder";
+    }
+  }
+
+  // Axis candidates: the quadric's (smallest |eigenvalue|) and, when normals are given, the
+  // direction most perpendicular to all surface normals (smallest eigenvector of sum n n').
+  std::vector<Eigen::Vector3d> axes{quadric_axis};
+  if (normals_F != nullptr) {
+    Eigen::Matrix3d nn = Eigen::Matrix3d::Zero();
+    for (const auto& nv : *normals_F) {
+      if (nv.allFinite()) nn.noalias() += nv * nv.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> ne;
+    ne.computeDirect(nn);
+    axes.push_back(ne.eigenvectors().col(0).normalized());
+  }
+  Refined best;
+  for (const Eigen::Vector3d& axis : axes) {
+    const auto init = circleInit(points, frame.origin_F, axis);
+    if (!init || init->radius > 5.0 * params.max_radius_m) continue;
+    Refined r = refine(points, p_FS, *init, params);
+    runRefinement(r, sigma_m, params);
+    if (r.rms < best.rms) best = std::move(r);
+  }
+  if (!std::isfinite(best.rms)) {
+    return reject(quadric_reason.empty() ? std::string("no cylinder initial guess")
+                                         : quadric_reason);
+  }
+  best.functor.sqrt_weights = &best.sqrt_w;
+  best.functor.points = &points;
+  const Eigen::VectorXd& x = best.x;
+  CylinderModel model = best.functor.param.model(x);
+  if (model.radius < 0) model.radius = -model.radius;
+  out.rms_m = best.rms;
+
+  // Covariance of the (weighted) fit: s^2 (J'J)^-1 at the optimum.
+  {
+    Eigen::VectorXd f(static_cast<Eigen::Index>(n));
+    best.functor(x, f);
+    double wsum = 0;
+    for (double s : best.sqrt_w) wsum += s * s;
+    Eigen::NumericalDiff<CylinderFunctor> numeric(best.functor);
+    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 5);
+    numeric.df(x, jac);
+    const double dof = std::max(1.0, wsum - 5.0);
+    const double s2 = f.squaredNorm() / dof;
+    const Eigen::Matrix<double, 5, 5> jtj = jac.transpose() * jac;
+    Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(jtj);
+    if (lu.isInvertible()) {
+      const Eigen::Matrix<double, 5, 5> cov = s2 * lu.inverse();
+      out.sigma_axis_rad = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
+      out.sigma_position_m = std::sqrt(std::max(0.0, cov(2, 2) + cov(3, 3)));
+      out.sigma_radius_m = std::sqrt(std::max(0.0, cov(4, 4)));
+    } else {
+      out.sigma_axis_rad = out.sigma_position_m = out.sigma_radius_m =
+          std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  out.arc_rad = visibleArc(points, model);
+  double t0 = std::numeric_limits<double>::infinity();
+  double t1 = -t0;
+  for (const auto& p : points) {
+    const double t = (p - model.point).dot(model.axis);
+    t0 = std::min(t0, t);
+    t1 = std::max(t1, t);
+  }
+  // Report the axis point at the middle of the extent.
+  model.point += 0.5 * (t0 + t1) * model.axis;
+  const double half = 0.5 * (t1 - t0);
+  out.cylinder.axis_point_F = model.point;
+  out.cylinder.axis_direction_F = model.axis;
+  out.cylinder.radius_m = model.radius;
+  out.cylinder.extent_min_m = -half;
+  out.cylinder.extent_max_m = half;
+
+  if (!std::isfinite(model.radius) || !model.point.allFinite() || !model.axis.allFinite()) {
+    return reject("refinement produced non-finite parameters");
+  }
+  if (model.radius < params.min_radius_m) {
+    return reject("radius too small: " + format(model.radius) + " m < " +
+                  format(params.min_radius_m) + " m");
+  }
+  if (model.radius > params.max_radius_m) {
+    return reject("radius absurd: " + format(model.radius) + " m > " + format(params.max_radius_m) +
+                  " m");
+  }
+  if (out.arc_rad < params.min_arc_rad) {
+    return reject("arc too short: " + format(out.arc_rad) + " rad < " + format(params.min_arc_rad) +
+                  " rad");
+  }
+  if (2 * half < params.min_length_over_radius * model.radius) {
+    return reject("too short along the axis: " + format(2 * half) + " m for radius " +
+                  format(model.radius) + " m");
+  }
+  if (out.rms_m > params.max_cylinder_rms_sigma * sigma_m) {
+    return reject("cylinder does not explain the points: rms " + format(out.rms_m) + " m > " +
+                  format(params.max_cylinder_rms_sigma) + " sigma (" + format(sigma_m) + " m)");
+  }
+  out.ok = true;
+  return out;
+}
+
+Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& quadrics,
+                             const ExtractionParams& params, const RangeImage* unsmoothed,
+                             double unsmoothed_sigma_m) {
+  const double sigma_m = mesh.sigma_m;
+  const bool use_raw = unsmoothed != nullptr && unsmoothed->size() == mesh.size();
+  ARTISAN_THROW_UNLESS(!use_raw || unsmoothed_sigma_m > 0,
+                       "extraction: unsmoothed_sigma_m must be > 0, got ", unsmoothed_sigma_m);
+  ARTISAN_THROW_UNLESS(params.min_plane_points >= 3, "extraction: min_plane_points must be >= 3");
+  ARTISAN_THROW_UNLESS(params.min_radius_m > 0 && params.max_radius_m > params.min_radius_m,
+                       "extraction: need 0 < min_radius_m < max_radius_m, got ",
+                       params.min_radius_m, ", ", params.max_radius_m);
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "extraction: sigma_m must be > 0, got ", sigma_m);
+  Extraction out;
+  std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
+  std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());
+  std::vector<std::vector<Eigen::Vector3d>> normals(quadrics.regions.size());
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int label = quadrics.labels[i];
+    if (label < 0) continue;
+    points[label].push_back(mesh.p_FP[i]);
+    normals[label].push_back(mesh.normal_F[i]);
+    if (use_raw && unsmoothed->valid(i)) raw_points[label].push_back(unsmoothed->point_F(i));
+  }
+  int n_planes = 0;
+  int n_cylinders = 0;
+  int n_quadrics = 0;
+  for (std::size_t k = 0; k < quadrics.regions.size(); ++k) {
+    const QuadricRegion& region = quadrics.regions[k];
+    const std::vector<Eigen::Vector3d>& pts = points[k];
+    if (pts.size() < params.min_reported_points) continue;
+    const int label = static_cast<int>(k);
+    PlaneMoments pm;
+    const Eigen::Vector3d first = pts.front();
+    for (const auto& p : pts) pm.add(p - first);
+    PlaneFit plane = pm.fit();
+    const Eigen::Vector3d mean = pm.s / pm.w + first;
+    if (plane.normal_F.dot(mesh.p_FS - mean) < 0) plane.normal_F *= -1.0;
+    plane.offset_m = plane.normal_F.dot(mean);
+    const double plane_rms = std::sqrt(plane.sum_sq_m2 / static_cast<double>(pts.size()));
+
+    const auto emitPlane = [&]() {
+      if (pts.size() < params.min_plane_points) {
+        out.rejected.push_back({label, "plane",
+                                "too few points: " + std::to_string(pts.size()) + " < " +
+                                    std::to_string(params.min_plane_points),
+                                pts.size()});
+        return;
+      }
+      PlanePrimitive shape;
+      shape.normal_F = plane.normal_F;
+      shape.offset_m = plane.offset_m;
+      const Eigen::Vector3d e1 = perpendicular(plane.normal_F);
+      const Eigen::Vector3d e2 = plane.normal_F.cross(e1);
+      std::vector<Eigen::Vector2d> uv;
+      uv.reserve(pts.size());
+      for (const auto& p : pts) uv.emplace_back((p - mean).dot(e1), (p - mean).dot(e2));
+      const Eigen::Vector3d on_plane =
+          mean - (plane.normal_F.dot(mean) - plane.offset_m) * plane.normal_F;
+      for (const auto& h : convexHull(std::move(uv))) {
+        shape.boundary_F.push_back(on_plane + h.x() * e1 + h.y() * e2);
+      }
+      Primitive prim;
+      prim.id = "pl-" + std::to_string(++n_planes);
+      prim.shape = std::move(shape);
+      prim.fit_rms_m = plane_rms;
+      prim.point_count = pts.size();
+      prim.region = label;
+      out.primitives.push_back(std::move(prim));
+    };
+
+    if (region.flat) {
+      emitPlane();
+      continue;
+    }
+    CylinderFitResult cyl =
+        use_raw ? fitCylinder(raw_points[k], mesh.p_FS, unsmoothed_sigma_m, params, &normals[k])
+                : fitCylinder(pts, mesh.p_FS, sigma_m, params, &normals[k]);
+    // Compare with the plane through the same points, in the same units.
+    double plane_rms_cmp = plane_rms;
+    if (use_raw && cyl.ok) {
+      PlaneMoments raw;
+      for (const auto& p : raw_points[k]) raw.add(p - first);
+      plane_rms_cmp = std::sqrt(raw.fitError() / std::max(1.0, raw.w));
+    }
+    if (cyl.ok && cyl.rms_m > params.max_cylinder_to_plane_rms * plane_rms_cmp) {
+      cyl.ok = false;
+      cyl.reason = "a plane explains the points as well: cylinder rms " + format(cyl.rms_m) +
+                   " m vs plane rms " + format(plane_rms_cmp) + " m";
+    }
+    if (cyl.ok) {
+      Primitive prim;
+      prim.id = "cyl-" + std::to_string(++n_cylinders);
+      prim.shape = cyl.cylinder;
+      prim.fit_rms_m = cyl.rms_m;
+      prim.point_count = pts.size();
+      prim.region = label;
+      prim.sigma_radius_m = cyl.sigma_radius_m;
+      prim.sigma_axis_rad = cyl.sigma_axis_rad;
+      prim.sigma_position_m = cyl.sigma_position_m;
+      out.primitives.push_back(std::move(prim));
+      continue;
+    }
+    out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
+    if (plane_rms <= params.max_plane_rms_sigma * mesh.vertex_sigma_m) {
+      emitPlane();
+      continue;
+    }
+    if (pts.size() < params.min_plane_points) continue;
+    MomentFrame frame;
+    frame.origin_F = mean;
+    double ss = 0;
+    for (const auto& p : pts) ss += (p - mean).squaredNorm();
+    frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(pts.size())), 1e-9);
+    QuadricMoments qm;
+    for (const auto& p : pts) qm.add(frame.toLocal(p));
+    const QuadricFit qf = qm.fit(frame, params.normalization);
+    if (!qf.ok) continue;
+    QuadricPrimitive shape;
+    shape.coefficients = qf.coefficients_F;
+    Primitive prim;
+    prim.id = "quad-" + std::to_string(++n_quadrics);
+    prim.shape = shape;
+    prim.fit_rms_m = std::sqrt(qf.error / static_cast<double>(pts.size()));
+    prim.point_count = pts.size();
+    prim.region = label;
+    out.primitives.push_back(std::move(prim));
+  }
+  return out;
+}
+
+}  // namespace artisan::modeling

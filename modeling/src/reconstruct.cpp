@@ -1,0 +1,127 @@
+#include "artisan/modeling/reconstruct.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <variant>
+
+#include "artisan/common/error.h"
+
+namespace artisan::modeling {
+
+namespace {
+
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+std::array<std::uint8_t, 3> labelColour(int label) {
+  if (label < 0) return {0, 0, 0};
+  // A hash spreading consecutive labels over the hue circle, never too dark.
+  std::uint32_t h = static_cast<std::uint32_t>(label) * 2654435761U;
+  return {static_cast<std::uint8_t>(64 + (h >> 24) % 192),
+          static_cast<std::uint8_t>(64 + (h >> 16) % 192),
+          static_cast<std::uint8_t>(64 + (h >> 8) % 192)};
+}
+
+}  // namespace
+
+ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
+                        const ReconstructionParams& params) {
+  ARTISAN_THROW_UNLESS(!frames.empty(), "reconstruct: no frames");
+  ModelResult out;
+  Stopwatch clock;
+  out.roi = resolveRoi(params.roi, frames.front().width, frames.front().height);
+  const RangeImage averaged = averageFrames(frames, out.roi, params.averaging);
+  out.timings.push_back({"temporal averaging", clock.lap()});
+  out.sigma_m =
+      params.sigma_m > 0 ? params.sigma_m : estimateRangeNoise(averaged, params.noise).sigma_m;
+  out.timings.push_back({"noise estimate", clock.lap()});
+  out.smoothed = smoothRange(averaged, out.sigma_m, params.smoothing);
+  out.sigma_smoothed_m = out.sigma_m * out.smoothed.noise_scale;
+  out.timings.push_back({"spatial smoothing", clock.lap()});
+  out.mesh = buildMesh(out.smoothed, out.sigma_m, params.mesh);
+  for (std::size_t i = 0; i < out.mesh.size(); ++i) out.mesh_vertices += out.mesh.vertex(i);
+  out.mesh_edges = out.mesh.edgeCount();
+  out.timings.push_back({"mesh", clock.lap()});
+  PlanarSegmentation planar = segmentPlanes(out.mesh, params.planar);
+  out.planar_regions = planar.regions.size();
+  out.timings.push_back({"planar segmentation", clock.lap()});
+  QuadricSegmentation quadric = segmentQuadrics(out.mesh, planar, params.quadric);
+  out.quadric_regions = quadric.regions.size();
+  out.timings.push_back({"quadric segmentation", clock.lap()});
+  Extraction extraction =
+      extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
+  out.timings.push_back({"primitive extraction", clock.lap()});
+  out.primitives = std::move(extraction.primitives);
+  out.rejected = std::move(extraction.rejected);
+  out.planar_labels = std::move(planar.labels);
+  out.quadric_labels = std::move(quadric.labels);
+  return out;
+}
+
+std::vector<DebugImage> debugImages(const ModelResult& result) {
+  std::vector<DebugImage> out;
+  const int w = result.smoothed.width;
+  const int h = result.smoothed.height;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  const auto make = [&](const std::string& name) -> RgbImage& {
+    out.push_back({name, RgbImage{w, h, std::vector<std::uint8_t>(3 * n, 0)}});
+    return out.back().image;
+  };
+  {
+    float lo = std::numeric_limits<float>::infinity();
+    float hi = -lo;
+    for (float r : result.smoothed.range_m) {
+      if (std::isfinite(r)) {
+        lo = std::min(lo, r);
+        hi = std::max(hi, r);
+      }
+    }
+    RgbImage& img = make("smoothed_range");
+    for (std::size_t i = 0; i < n; ++i) {
+      const float r = result.smoothed.range_m[i];
+      if (!std::isfinite(r)) continue;
+      const float t = hi > lo ? (hi - r) / (hi - lo) : 1.0f;
+      const auto v = static_cast<std::uint8_t>(40 + 215 * t);
+      img.rgb[3 * i] = img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = v;
+    }
+  }
+  {
+    RgbImage& img = make("mesh");
+    for (std::size_t i = 0; i < n && i < result.mesh.size(); ++i) {
+      if (!result.mesh.vertex(i)) continue;
+      const int deg = std::popcount(result.mesh.links[i]);
+      const auto v = static_cast<std::uint8_t>(30 + 225 * deg / 8);
+      img.rgb[3 * i] = v;
+      img.rgb[3 * i + 1] = v;
+      img.rgb[3 * i + 2] = static_cast<std::uint8_t>(deg == 0 ? 200 : v);
+    }
+  }
+  const auto labels = [&](const std::string& name, const std::vector<int>& lab) {
+    RgbImage& img = make(name);
+    for (std::size_t i = 0; i < n && i < lab.size(); ++i) {
+      const auto c = labelColour(lab[i]);
+      img.rgb[3 * i] = c[0];
+      img.rgb[3 * i + 1] = c[1];
+      img.rgb[3 * i + 2] = c[2];
+    }
+  };
+  labels("planar_regions", result.planar_labels);
+  labels("quadric_regions", result.quadric_labels);
+  return out;
+}
+
+}  // namespace artisan::modeling
