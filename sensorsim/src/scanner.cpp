@@ -105,6 +105,9 @@ struct ObjectData {
   int index = -1;
   Eigen::Isometry3d X_OW = Eigen::Isometry3d::Identity();
   Eigen::AlignedBox3d bounds_W;
+  /// The shape's bounds in O, padded: a slab test against this oriented box rejects most rays
+  /// that pass through the (looser) world-aligned box before the exact intersection runs.
+  Eigen::AlignedBox3d bounds_O;
   bool is_mesh = false;
   std::vector<Eigen::Vector3d> vertices_W;
   const std::vector<Eigen::Vector3i>* triangles = nullptr;
@@ -136,6 +139,26 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
   args->bounds_o->upper_z = static_cast<float>(hi.z());
 }
 
+/// Slab test: does the ray meet `box` for some t in [t_min, t_max]? (Conservative: the box is
+/// padded at construction.)
+bool rayMeetsBox(const scenes::Ray& ray, const Eigen::AlignedBox3d& box, double t_min,
+                 double t_max) {
+  for (int k = 0; k < 3; ++k) {
+    const double o = ray.origin[k], d = ray.direction[k];
+    if (d == 0.0) {
+      if (o < box.min()[k] || o > box.max()[k]) return false;
+      continue;
+    }
+    const double inv = 1.0 / d;
+    double t0 = (box.min()[k] - o) * inv, t1 = (box.max()[k] - o) * inv;
+    if (t0 > t1) std::swap(t0, t1);
+    t_min = std::max(t_min, t0);
+    t_max = std::min(t_max, t1);
+    if (t_min > t_max) return false;
+  }
+  return true;
+}
+
 void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   ARTISAN_DEMAND(args->N == 1);
   if (!args->valid[0]) return;
@@ -147,6 +170,7 @@ void intersectCallback(const RTCIntersectFunctionNArguments* args) {
   const double t_max = std::min(ctx->best_t, tfar + 1e-6 * (1.0 + tfar));
   const scenes::Ray ray_O{data->X_OW * ctx->ray_W->origin,
                           data->X_OW.linear() * ctx->ray_W->direction};
+  if (!rayMeetsBox(ray_O, data->bounds_O, ctx->t_min, t_max)) return;
   const std::optional<scenes::ShapeHit> hit =
       scenes::intersectShape(data->object->shape, ray_O, ctx->t_min, t_max);
   if (!hit || hit->t >= ctx->best_t) return;
@@ -299,6 +323,10 @@ struct Scanner::Impl {
         }
       } else {
         data.bounds_W = scenes::worldBounds(object);
+        data.bounds_O = scenes::localBounds(object.shape);
+        const double pad = 1e-6 + 1e-9 * data.bounds_O.sizes().maxCoeff();
+        data.bounds_O.min().array() -= pad;
+        data.bounds_O.max().array() += pad;
         geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
         rtcSetGeometryUserPrimitiveCount(geometry, 1);
         rtcSetGeometryUserData(geometry, &data);
@@ -538,8 +566,10 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           PixelRandom random(seed, frame_index, i);
           if (returns && noise.dropouts) {
             const double u = random.uniform();
-            const double p_drop =
-                1.0 / (1.0 + std::pow(signal / noise.dropout_signal_50, noise.dropout_steepness));
+            const double x = signal / noise.dropout_signal_50;
+            const double p_drop = 1.0 / (1.0 + (noise.dropout_steepness == 4.0
+                                                    ? (x * x) * (x * x)
+                                                    : std::pow(x, noise.dropout_steepness)));
             if (cos_incidence < max_cos_floor || u < p_drop) {
               returns = false;
               flags |= kPixelDropout;
