@@ -84,3 +84,61 @@ TEST(Evaluation, RejectsMismatchedPixelCounts) {
 
 }  // namespace
 }  // namespace artisan::twin
+
+namespace artisan::twin {
+namespace {
+
+/// A 1-row "image" built from runs of (label, count).
+std::vector<int> runs(std::initializer_list<std::pair<int, int>> parts) {
+  std::vector<int> labels;
+  for (auto [label, count] : parts) labels.insert(labels.end(), count, label);
+  return labels;
+}
+
+TEST(Hoover, ClassifiesTheTextbookCases) {
+  HooverParams params;
+  params.min_truth_region_pixels = 1;
+  // Truth: A(100) B(100) C(100) D(100) E(100).
+  const auto truth = runs({{0, 100}, {1, 100}, {2, 100}, {3, 100}, {4, 100}});
+  // Machine: A exact (correct); B split 50/50 (over-segmented); C and D in one region
+  // (under-segmented); E unlabelled (missed); and a machine region over pixels that belong to
+  // no truth region (noise).
+  auto machine = runs({{10, 100}, {11, 50}, {12, 50}, {13, 200}, {-1, 100}});
+  auto truth_with_void = truth;
+  truth_with_void.insert(truth_with_void.end(), 40, -1);
+  machine.insert(machine.end(), 40, 14);  // noise: a machine region on no truth region
+  const HooverResult r = hooverMetrics(truth_with_void, machine, params);
+  EXPECT_EQ(r.truth_regions, 5);
+  EXPECT_EQ(r.machine_regions, 5);
+  EXPECT_EQ(r.correct, 1);
+  EXPECT_EQ(r.over_segmented, 1);
+  EXPECT_EQ(r.under_segmented, 1);
+  EXPECT_EQ(r.missed, 1);
+  EXPECT_EQ(r.noise, 1);
+  EXPECT_DOUBLE_EQ(r.correctRate(), 0.2);
+}
+
+TEST(Hoover, ToleranceDecidesACorrectDetection) {
+  HooverParams params;
+  params.min_truth_region_pixels = 1;
+  // Machine region covers 85% of truth region 0 and nothing else: correct at T = 0.8,
+  // missed at T = 0.9 (and the machine region is then noise).
+  const auto truth = runs({{0, 100}});
+  const auto machine = runs({{5, 85}, {-1, 15}});
+  EXPECT_EQ(hooverMetrics(truth, machine, params).correct, 1);
+  params.tolerance = 0.9;
+  const HooverResult strict = hooverMetrics(truth, machine, params);
+  EXPECT_EQ(strict.correct, 0);
+  EXPECT_EQ(strict.missed, 1);
+  EXPECT_EQ(strict.noise, 1);
+}
+
+TEST(Hoover, RejectsBadInput) {
+  EXPECT_THROW(hooverMetrics({0, 1}, {0}), Error);
+  HooverParams params;
+  params.tolerance = 0.4;
+  EXPECT_THROW(hooverMetrics({0}, {0}, params), Error);
+}
+
+}  // namespace
+}  // namespace artisan::twin

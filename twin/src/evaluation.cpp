@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "artisan/common/error.h"
 
@@ -94,6 +95,101 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
     if (m.primitive >= 0) ++report.true_cylinders_found;
   }
   return report;
+}
+
+}  // namespace artisan::twin
+
+namespace artisan::twin {
+
+HooverResult hooverMetrics(const std::vector<int>& truth_labels,
+                           const std::vector<int>& machine_labels, const HooverParams& params) {
+  ARTISAN_THROW_UNLESS(params.tolerance > 0.5 && params.tolerance <= 1.0,
+                       "Hoover tolerance must be in (0.5, 1], got ", params.tolerance);
+  ARTISAN_THROW_UNLESS(truth_labels.size() == machine_labels.size(),
+                       "Hoover metrics: label images differ in size (", truth_labels.size(),
+                       " truth pixels, ", machine_labels.size(), " machine pixels)");
+  // Dense ids for both label sets.
+  std::map<int, int> truth_id, machine_id;
+  std::vector<long> truth_size_all;
+  for (int label : truth_labels) {
+    if (label < 0) continue;
+    auto [it, inserted] = truth_id.try_emplace(label, static_cast<int>(truth_id.size()));
+    if (inserted) truth_size_all.push_back(0);
+    ++truth_size_all[it->second];
+  }
+  std::vector<bool> truth_kept(truth_size_all.size());
+  for (std::size_t m = 0; m < truth_size_all.size(); ++m) {
+    truth_kept[m] = truth_size_all[m] >= params.min_truth_region_pixels;
+  }
+  std::vector<long> truth_size(truth_size_all.size(), 0), machine_size;
+  std::map<std::pair<int, int>, long> overlap;
+  for (std::size_t i = 0; i < truth_labels.size(); ++i) {
+    const int m = truth_labels[i] >= 0 ? truth_id[truth_labels[i]] : -1;
+    if (m >= 0 && !truth_kept[m]) continue;  // tiny truth regions are out of the comparison
+    int n = -1;
+    if (machine_labels[i] >= 0) {
+      auto [it, inserted] =
+          machine_id.try_emplace(machine_labels[i], static_cast<int>(machine_id.size()));
+      if (inserted) machine_size.push_back(0);
+      n = it->second;
+      ++machine_size[n];
+    }
+    if (m >= 0) ++truth_size[m];
+    if (m >= 0 && n >= 0) ++overlap[{m, n}];
+  }
+  const double T = params.tolerance;
+  const std::size_t M = truth_size.size(), N = machine_size.size();
+  std::vector<bool> truth_done(M, false), machine_done(N, false);
+  HooverResult result;
+  for (std::size_t m = 0; m < M; ++m) result.truth_regions += truth_kept[m] ? 1 : 0;
+  result.machine_regions = static_cast<int>(N);
+  // Correct detections.
+  for (const auto& [mn, o] : overlap) {
+    const auto [m, n] = mn;
+    if (o >= T * truth_size[m] && o >= T * machine_size[n] && !truth_done[m] && !machine_done[n]) {
+      truth_done[m] = machine_done[n] = true;
+      ++result.correct;
+    }
+  }
+  // Over-segmentation: truth m covered by >= 2 machine regions each mostly inside m.
+  for (std::size_t m = 0; m < M; ++m) {
+    if (truth_done[m] || !truth_kept[m]) continue;
+    long sum = 0;
+    std::vector<int> parts;
+    for (const auto& [mn, o] : overlap) {
+      if (mn.first == static_cast<int>(m) && !machine_done[mn.second] &&
+          o >= T * machine_size[mn.second]) {
+        sum += o;
+        parts.push_back(mn.second);
+      }
+    }
+    if (parts.size() >= 2 && sum >= T * truth_size[m]) {
+      truth_done[m] = true;
+      for (int n : parts) machine_done[n] = true;
+      ++result.over_segmented;
+    }
+  }
+  // Under-segmentation: machine n covering >= 2 truth regions each mostly inside n.
+  for (std::size_t n = 0; n < N; ++n) {
+    if (machine_done[n]) continue;
+    long sum = 0;
+    std::vector<int> parts;
+    for (const auto& [mn, o] : overlap) {
+      if (mn.second == static_cast<int>(n) && !truth_done[mn.first] &&
+          o >= T * truth_size[mn.first]) {
+        sum += o;
+        parts.push_back(mn.first);
+      }
+    }
+    if (parts.size() >= 2 && sum >= T * machine_size[n]) {
+      machine_done[n] = true;
+      for (int m : parts) truth_done[m] = true;
+      ++result.under_segmented;
+    }
+  }
+  for (std::size_t m = 0; m < M; ++m) result.missed += (truth_kept[m] && !truth_done[m]) ? 1 : 0;
+  for (std::size_t n = 0; n < N; ++n) result.noise += machine_done[n] ? 0 : 1;
+  return result;
 }
 
 }  // namespace artisan::twin

@@ -56,4 +56,33 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
                                    const std::vector<int>& visible_pixels_per_object = {},
                                    const EvaluationParams& params = {});
 
+/// Segmentation scores of Hoover et al., "An experimental comparison of range image
+/// segmentation algorithms", IEEE PAMI 18(7), 1996, at tolerance T (0.5 < T <= 1).
+///
+/// Both label images have one entry per pixel, -1 where a pixel has no label. Truth regions
+/// smaller than `min_truth_region_pixels` are left out of the counts (and their pixels out of
+/// every overlap), as Hoover's ground truth leaves out tiny regions. A region takes part in at
+/// most one classification, in the order: correct detection, over-segmentation,
+/// under-segmentation; what remains is missed (truth) or noise (machine).
+struct HooverParams {
+  double tolerance = 0.8;
+  int min_truth_region_pixels = 50;
+};
+
+struct HooverResult {
+  int truth_regions = 0;
+  int machine_regions = 0;
+  int correct = 0;
+  int over_segmented = 0;   ///< truth regions split into several machine regions
+  int under_segmented = 0;  ///< machine regions that merge several truth regions
+  int missed = 0;           ///< truth regions
+  int noise = 0;            ///< machine regions
+  [[nodiscard]] double correctRate() const {
+    return truth_regions > 0 ? static_cast<double>(correct) / truth_regions : 0.0;
+  }
+};
+
+HooverResult hooverMetrics(const std::vector<int>& truth_labels,
+                           const std::vector<int>& machine_labels, const HooverParams& params = {});
+
 }  // namespace artisan::twin
