@@ -77,10 +77,12 @@ struct CylinderFunctor {
     const double c = w_perp.squaredNorm() - m.radius * m.radius;
     const double disc = b * b - 4.0 * a * c;
     const double t_closest = -b / (2.0 * a);
-    if (disc >= 0.0) return rho - (t_closest - std::sqrt(disc) / (2.0 * a));
-    // The ray misses: continuous at tangency, growing with the miss distance.
-    const double miss = (w_perp + t_closest * u_perp).norm() - m.radius;
-    return rho - t_closest + miss / std::sqrt(a);
+    // Hit: rho - (t_closest - sqrt(disc) / 2a). A miss extends it symmetrically through the
+    // tangent ray (same square-root sensitivity on both sides), so a model too thin to cover
+    // the silhouette rays is penalised as much as one too wide; a softer miss penalty biases
+    // the radius low.
+    const double root = std::sqrt(std::abs(disc)) / (2.0 * a);
+    return disc >= 0.0 ? rho - t_closest + root : rho - t_closest - root;
   }
 
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
@@ -221,14 +223,14 @@ void runRefinement(Refined& r, double sigma_m, const ExtractionParams& params) {
 
 }  // namespace
 
-CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
-                              const Eigen::Vector3d& p_FS, double sigma_m,
-                              const ExtractionParams& params,
-                              const std::vector<Eigen::Vector3d>* normals_F) {
+QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
+                                const ExtractionParams& params) {
+  QuadricCylinder out;
+  const auto& points = points_F;
   const std::size_t n = points.size();
-  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
-    return reject("too few points: " + std::to_string(n) + " < " +
-                  std::to_string(params.min_cylinder_points));
+  if (n < 9) {
+    out.reason = "too few points for a quadric";
+    return out;
   }
   MomentFrame frame;
   for (const auto& p : points) frame.origin_F += p;
@@ -239,7 +241,10 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
   QuadricMoments qm;
   for (const auto& p : points) qm.add(frame.toLocal(p));
   const QuadricFit quadric = qm.fit(frame, params.normalization);
-  if (!quadric.ok) return reject("quadric fit failed");
+  if (!quadric.ok) {
+    out.reason = "quadric fit failed";
+    return out;
+  }
   const auto& q = quadric.coefficients_F;
   Eigen::Matrix3d a;
   a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
@@ -254,23 +259,20 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
   double l2 = eig.eigenvalues()(order[2]);
   const Eigen::Vector3d quadric_axis = eig.eigenvectors().col(order[0]).normalized();
 
-  CylinderFitResult out;
   // The paper's estimate: the quadric's own cylinder, when its eigen-structure is one.
-  std::string quadric_reason;
-  out.cylinder.radius_quadric_m = std::numeric_limits<double>::quiet_NaN();
   if (!(std::abs(l2) > 0.0)) {
-    quadric_reason = "quadric has no quadratic part (a plane)";
+    out.reason = "quadric has no quadratic part (a plane)";
   } else if (l1 * l2 <= 0.0) {
-    quadric_reason = "quadric not cylindrical: cross-section eigenvalues of opposite sign (" +
-                     format(l1) + ", " + format(l2) + ")";
+    out.reason = "quadric not cylindrical: cross-section eigenvalues of opposite sign (" +
+                 format(l1) + ", " + format(l2) + ")";
   } else if (std::abs(l_axis) / std::abs(l2) > params.max_axis_eigen_ratio) {
-    quadric_reason = "quadric not cylindrical: axis eigenvalue ratio " +
-                     format(std::abs(l_axis) / std::abs(l2)) + " > " +
-                     format(params.max_axis_eigen_ratio);
+    out.reason = "quadric not cylindrical: axis eigenvalue ratio " +
+                 format(std::abs(l_axis) / std::abs(l2)) + " > " +
+                 format(params.max_axis_eigen_ratio);
   } else if (std::abs(l1) / std::abs(l2) < params.min_cross_section_ratio) {
-    quadric_reason = "quadric not cylindrical: cross-section eigenvalue ratio " +
-                     format(std::abs(l1) / std::abs(l2)) + " < " +
-                     format(params.min_cross_section_ratio);
+    out.reason = "quadric not cylindrical: cross-section eigenvalue ratio " +
+                 format(std::abs(l1) / std::abs(l2)) + " < " +
+                 format(params.min_cross_section_ratio);
   } else {
     const double sign = l2 > 0 ? 1.0 : -1.0;
     l1 *= sign;
@@ -281,12 +283,35 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
     const Eigen::Vector3d x0 = -0.5 * (v1.dot(bs) / l1 * v1 + v2.dot(bs) / l2 * v2);
     const double r2 = -sign * evaluateQuadric(q, x0) / (0.5 * (l1 + l2));
     if (r2 > 0.0 && std::isfinite(r2)) {
-      out.cylinder.radius_quadric_m = std::sqrt(r2);
+      out.radius_m = std::sqrt(r2);
     } else {
-      quadric_reason = "quadric is an imaginary cylinder";
+      out.reason = "quadric is an imaginary cylinder";
     }
   }
 
+  out.axis_F = quadric_axis;
+  out.quadric = quadric;
+  return out;
+}
+
+CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
+                              const Eigen::Vector3d& p_FS, double sigma_m,
+                              const ExtractionParams& params,
+                              const std::vector<Eigen::Vector3d>* normals_F) {
+  const std::size_t n = points.size();
+  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
+    return reject("too few points: " + std::to_string(n) + " < " +
+                  std::to_string(params.min_cylinder_points));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(n);
+  const QuadricCylinder qc = quadricCylinder(points, params);
+  if (!qc.quadric.ok) return reject(qc.reason);
+  CylinderFitResult out;
+  out.cylinder.radius_quadric_m = qc.radius_m;
+  const std::string& quadric_reason = qc.reason;
+  const Eigen::Vector3d& quadric_axis = qc.axis_F;
   // Axis candidates: the quadric's (smallest |eigenvalue|) and, when normals are given, the
   // direction most perpendicular to all surface normals (smallest eigenvector of sum n n').
   std::vector<Eigen::Vector3d> axes{quadric_axis};
@@ -301,7 +326,7 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
   }
   Refined best;
   for (const Eigen::Vector3d& axis : axes) {
-    const auto init = circleInit(points, frame.origin_F, axis);
+    const auto init = circleInit(points, centroid, axis);
     if (!init || init->radius > 5.0 * params.max_radius_m) continue;
     Refined r = refine(points, p_FS, *init, params);
     runRefinement(r, sigma_m, params);
@@ -470,10 +495,17 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       for (const auto& p : raw_points[k]) raw.add(p - first);
       plane_rms_cmp = std::sqrt(raw.fitError() / std::max(1.0, raw.w));
     }
-    if (cyl.ok && cyl.rms_m > params.max_cylinder_to_plane_rms * plane_rms_cmp) {
+    const double gain = static_cast<double>(pts.size()) *
+                        (plane_rms_cmp * plane_rms_cmp - cyl.rms_m * cyl.rms_m) /
+                        std::max(cyl.rms_m * cyl.rms_m, 1e-18);
+    if (cyl.ok && gain < params.min_cylinder_gain) {
       cyl.ok = false;
       cyl.reason = "a plane explains the points as well: cylinder rms " + format(cyl.rms_m) +
-                   " m vs plane rms " + format(plane_rms_cmp) + " m";
+                   " m vs plane rms " + format(plane_rms_cmp) + " m (gain " + format(gain) + ")";
+    }
+    if (cyl.ok && use_raw) {
+      // The paper's estimate comes from the segmented (smoothed) points it merged.
+      cyl.cylinder.radius_quadric_m = quadricCylinder(pts, params).radius_m;
     }
     if (cyl.ok) {
       Primitive prim;

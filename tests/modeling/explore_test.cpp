@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "artisan/modeling/reconstruct.h"
 #include "testbed.h"
@@ -9,7 +10,13 @@ namespace artisan::modeling {
 TEST(Explore, Testbed) {
   auto tb = testing::makeTestbed(0.06);
   auto frames = testing::scanFrames(tb.scene, tb.scanner, 16, 1);
-  ModelResult r = reconstruct(frames, {});
+  ReconstructionParams params;
+  if (const char* e = std::getenv("NA"))
+    params.quadric.max_boundary_normal_angle_rad = std::atof(e);
+  if (const char* e = std::getenv("QT")) params.quadric.merge_threshold_sigma2 = std::atof(e);
+  if (const char* e = std::getenv("PT")) params.planar.merge_threshold_sigma2 = std::atof(e);
+  if (std::getenv("QN")) params.extraction.normalization = QuadricNormalization::kQuadraticNorm;
+  ModelResult r = reconstruct(frames, params);
   std::printf("sigma %.4f smoothed %.4f verts %zu edges %zu planar %zu quadric %zu\n", r.sigma_m,
               r.sigma_smoothed_m, r.mesh_vertices, r.mesh_edges, r.planar_regions,
               r.quadric_regions);
@@ -59,5 +66,52 @@ TEST(Explore, Stages) {
   QuadricSegmentation qs = segmentQuadrics(mesh, ps, params.quadric);
   std::printf("quadric merges %zu rejected-by-boundary %zu\n", qs.merges,
               qs.links_rejected_by_boundary);
+}
+}  // namespace artisan::modeling
+#include <random>
+namespace artisan::modeling {
+std::vector<Eigen::Vector3d> pipePts(double radius, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  const Eigen::Vector3d c(5.0, 0.0, 0.0);
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitY();
+  std::vector<Eigen::Vector3d> pts;
+  const double step = 0.0041;
+  for (double el = -0.03; el <= 0.03; el += step)
+    for (double az = -0.04; az <= 0.04; az += step) {
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(std::cos(el) * std::cos(az), std::sin(az), std::sin(el)).normalized();
+      const Eigen::Vector3d dp = d - d.dot(axis) * axis;
+      const Eigen::Vector3d wp = -c + c.dot(axis) * axis;
+      const double a = dp.squaredNorm(), b = 2 * wp.dot(dp),
+                   cc = wp.squaredNorm() - radius * radius, disc = b * b - 4 * a * cc;
+      if (disc < 0) continue;
+      pts.push_back(((-b - std::sqrt(disc)) / (2 * a) + noise(rng)) * d);
+    }
+  return pts;
+}
+TEST(Explore, Bias) {
+  for (double R : {0.048, 0.08, 0.13})
+    for (auto mode : {CylinderRefinement::kOrthogonal, CylinderRefinement::kAlongRay}) {
+      double sum = 0, sumq = 0;
+      int n = 0, nq = 0;
+      double ss = 0;
+      for (unsigned seed = 0; seed < 40; ++seed) {
+        auto pts = pipePts(R, 0.015, seed);
+        ExtractionParams p;
+        p.refinement = mode;
+        auto f = fitCylinder(pts, Eigen::Vector3d::Zero(), 0.015, p);
+        if (!f.ok) continue;
+        sum += f.cylinder.radius_m;
+        ++n;
+        ss += f.sigma_radius_m;
+        if (std::isfinite(f.cylinder.radius_quadric_m)) {
+          sumq += f.cylinder.radius_quadric_m;
+          ++nq;
+        }
+      }
+      std::printf("R %.3f mode %d: mean r %.4f (n=%d) mean sigma %.4f, mean rq %.4f (n=%d)\n", R,
+                  (int)mode, sum / n, n, ss / n, sumq / std::max(nq, 1), nq);
+    }
 }
 }  // namespace artisan::modeling

@@ -12,6 +12,7 @@
 /// its reason; no primitive ever carries NaN parameters.
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -44,8 +45,10 @@ struct ExtractionParams {
   double min_length_over_radius = 1.0;
   /// The refined cylinder must explain the points: RMS residual <= this many sigma. > 0.
   double max_cylinder_rms_sigma = 3.0;
-  /// ... and better than the plane through the same points by this factor (RMS ratio). (0, 1].
-  double max_cylinder_to_plane_rms = 0.8;
+  /// ... and significantly better than the plane through the same points: the residual
+  /// reduction n (rms_plane^2 - rms_cyl^2) / rms_cyl^2 (a chi-square with 2 extra parameters
+  /// under the plane hypothesis) must exceed this. Range > 0. Default 30.
+  double min_cylinder_gain = 30.0;
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
   double max_plane_rms_sigma = 2.0;
@@ -87,6 +90,19 @@ struct CylinderFitResult {
   double sigma_axis_rad = 0.0;
   double sigma_position_m = 0.0;
 };
+
+/// The paper's cylinder from a general quadric fit (section IV.F): axis = eigenvector of the
+/// smallest |eigenvalue| of the 3x3 part, radius^2 = -Q(x0) / mean(cross-section eigenvalues)
+/// with x0 the centre. radius_m is NaN (with a reason) when the eigen-structure is not a
+/// cylinder's; axis_F is always the smallest-|eigenvalue| direction when the fit is ok.
+struct QuadricCylinder {
+  QuadricFit quadric;
+  Eigen::Vector3d axis_F = Eigen::Vector3d::UnitZ();
+  double radius_m = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;
+};
+QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
+                                const ExtractionParams& params);
 
 /// Cylinder fit of `points_F` seen from the sensor origin p_FS. The general quadric is fitted
 /// first; when its eigen-structure is a cylinder (one near-zero eigenvalue, two of one sign)

@@ -71,9 +71,9 @@ struct QuadricSegmentationParams {
   /// of the two sides (each fitted to its own patch's points within the window below) must
   /// differ by less than this angle, for at least half of the edges. Radians, (0, pi/2].
   /// On a smooth surface the two one-sided normals differ by about (window) x (pixel spacing)
-  /// / radius, e.g. 20-40 deg for a 5 cm pipe sampled every 2 cm; box creases are 90 deg.
-  /// Default 0.8 (46 deg).
-  double max_boundary_normal_angle_rad = 0.8;
+  /// / radius plus noise, e.g. 30-60 deg for a 5 cm pipe sampled every 2 cm at 1.5 cm noise;
+  /// box creases are 90 deg. Default 1.1 (63 deg).
+  double max_boundary_normal_angle_rad = 1.1;
   /// Half-width of the one-sided normal window, pixels, 1..4. Default 1 (3x3): wider windows
   /// reach further from the boundary and see more of the curvature.
   int normal_window_px = 1;
