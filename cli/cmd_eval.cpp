@@ -1,0 +1,160 @@
+/// `artisan eval world.json --truth SCENE`: scores a reconstruction against the ground truth.
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "artisan/common/error.h"
+#include "artisan/common/pgm.h"
+#include "artisan/scenes/scene_file.h"
+#include "artisan/twin/evaluation.h"
+#include "artisan/twin/world_model.h"
+#include "command.h"
+
+namespace artisan::cli {
+namespace {
+
+using nlohmann::json;
+
+struct EvalOptions {
+  std::string world;
+  std::string truth;
+  std::string labels;        ///< the scan's ground-truth label image (artisan scan: *-label.pgm)
+  std::string segmentation;  ///< the model's region image (artisan model --segmentation)
+  double hoover_tolerance = 0.8;
+  int min_region_pixels = 50;
+  bool json_output = false;
+};
+
+/// Label image values are index + 1 with 0 = none; returns index or -1 per pixel.
+std::vector<int> readLabels(const std::string& path, int* width, int* height) {
+  const Pgm16 pgm = readPgm(path);
+  std::vector<int> labels(pgm.values.size());
+  for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = static_cast<int>(pgm.values[i]) - 1;
+  *width = pgm.width;
+  *height = pgm.height;
+  return labels;
+}
+
+void runEval(const EvalOptions& o) {
+  const twin::WorldModel world = twin::loadWorld(o.world);
+  const scenes::Scene scene = scenes::loadScene(scenes::resolveScene(o.truth, sourceDir()));
+  std::vector<int> truth_labels, visible;
+  int width = 0, height = 0;
+  if (!o.labels.empty()) {
+    truth_labels = readLabels(o.labels, &width, &height);
+    visible.assign(scene.objects.size(), 0);
+    for (int label : truth_labels) {
+      ARTISAN_THROW_UNLESS(label < static_cast<int>(scene.objects.size()), o.labels, ": label ",
+                           label + 1, " names no object of scene '", scene.name, "' (",
+                           scene.objects.size(), " objects): wrong scene?");
+      if (label >= 0) ++visible[label];
+    }
+  }
+  const twin::EvaluationReport report = twin::evaluateCylinders(world, scene, visible);
+  json out;
+  json rows = json::array();
+  for (const auto& m : report.cylinders) {
+    json row = {{"object", m.truth_name},
+                {"role", scenes::toString(m.role)},
+                {"true_radius_m", m.true_radius_m},
+                {"visible", m.visible},
+                {"visible_pixels", m.visible_pixels},
+                {"found", m.primitive >= 0}};
+    if (m.primitive >= 0) {
+      row["primitive"] = m.primitive_id;
+      row["radius_m"] = m.radius_m;
+      row["radius_quadric_m"] =
+          std::isfinite(m.radius_quadric_m) ? json(m.radius_quadric_m) : json();
+      row["radius_error_m"] = m.radius_error_m;
+      row["axis_angle_error_deg"] = m.axis_angle_error_rad * 180 / M_PI;
+      row["axis_offset_m"] = m.axis_offset_m;
+    }
+    rows.push_back(row);
+  }
+  out["cylinders"] = rows;
+  out["cylinders_visible"] = report.true_cylinders_visible;
+  out["cylinders_found"] = report.true_cylinders_found;
+  json false_ids = json::array();
+  for (int i : report.false_cylinders) false_ids.push_back(world.primitives[i].primitive.id);
+  out["false_cylinders"] = false_ids;
+
+  if (!o.json_output) {
+    std::printf("%-24s %-8s %8s %8s %9s %9s %9s %9s\n", "object", "role", "true cm", "found",
+                "radius cm", "err mm", "axis deg", "off mm");
+    for (const auto& m : report.cylinders) {
+      if (!m.visible) continue;
+      if (m.primitive >= 0) {
+        std::printf("%-24s %-8s %8.2f %8s %9.2f %+9.1f %9.2f %9.1f\n", m.truth_name.c_str(),
+                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, m.primitive_id.c_str(),
+                    100 * m.radius_m, 1000 * m.radius_error_m, m.axis_angle_error_rad * 180 / M_PI,
+                    1000 * m.axis_offset_m);
+      } else {
+        std::printf("%-24s %-8s %8.2f %8s\n", m.truth_name.c_str(),
+                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, "missed");
+      }
+    }
+    std::printf("cylinders: %d of %d %s found, %zu false\n", report.true_cylinders_found,
+                report.true_cylinders_visible,
+                visible.empty() ? "(all, no label image)" : "visible",
+                report.false_cylinders.size());
+  }
+
+  if (!o.segmentation.empty()) {
+    ARTISAN_THROW_UNLESS(!o.labels.empty(), "--segmentation needs --labels (the truth labels)");
+    int seg_width = 0, seg_height = 0;
+    const std::vector<int> machine = readLabels(o.segmentation, &seg_width, &seg_height);
+    ARTISAN_THROW_UNLESS(seg_width == width && seg_height == height, o.segmentation, ": ",
+                         seg_width, "x", seg_height, " does not match the labels' ", width, "x",
+                         height);
+    twin::HooverParams params;
+    params.tolerance = o.hoover_tolerance;
+    params.min_truth_region_pixels = o.min_region_pixels;
+    const twin::HooverResult h = twin::hooverMetrics(truth_labels, machine, params);
+    out["hoover"] = {{"tolerance", params.tolerance},
+                     {"truth_regions", h.truth_regions},
+                     {"machine_regions", h.machine_regions},
+                     {"correct", h.correct},
+                     {"over_segmented", h.over_segmented},
+                     {"under_segmented", h.under_segmented},
+                     {"missed", h.missed},
+                     {"noise", h.noise},
+                     {"correct_rate", h.correctRate()}};
+    if (!o.json_output) {
+      std::printf(
+          "segmentation (Hoover, T=%.2f): %d truth regions, %d machine regions: %d correct "
+          "(%.0f%%), %d over, %d under, %d missed, %d noise\n",
+          params.tolerance, h.truth_regions, h.machine_regions, h.correct, 100 * h.correctRate(),
+          h.over_segmented, h.under_segmented, h.missed, h.noise);
+    }
+  }
+  if (o.json_output) std::printf("%s\n", out.dump(2).c_str());
+}
+
+void addEvalCommand(CLI::App& app) {
+  auto o = std::make_shared<EvalOptions>();
+  CLI::App* cmd = app.add_subcommand("eval", "Score a world model against a ground-truth scene");
+  cmd->add_option("world", o->world, "World model JSON")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--truth", o->truth, "Ground-truth scene: bundled name or scene file")
+      ->required();
+  cmd->add_option("--labels", o->labels,
+                  "The scan's ground-truth label image (*-label.pgm from artisan scan): decides "
+                  "which true cylinders are visible")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--segmentation", o->segmentation,
+                  "The model's region image (artisan model --segmentation): adds Hoover metrics")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--hoover-tolerance", o->hoover_tolerance, "Hoover tolerance T, (0.5, 1]")
+      ->capture_default_str();
+  cmd->add_option("--min-region", o->min_region_pixels,
+                  "Truth regions smaller than this many pixels are not scored")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json_output, "Print the results as JSON");
+  cmd->callback([o] { runEval(*o); });
+}
+
+}  // namespace
+
+ARTISAN_REGISTER_COMMAND(35, addEvalCommand);
+
+}  // namespace artisan::cli
