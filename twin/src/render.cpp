@@ -293,24 +293,78 @@ void addSolids(ViewContent& view, const std::vector<Solid>& solids_W, const Eige
   view.meshes.push_back(std::move(mesh));
 }
 
-void addRobotPath(ViewContent& view, const std::vector<std::vector<Solid>>& link_solids_W,
-                  const std::vector<Eigen::Vector3d>& p_W_tool, const PathStyle& style) {
-  ARTISAN_THROW_UNLESS(p_W_tool.empty() || p_W_tool.size() == link_solids_W.size(),
-                       "addRobotPath: ", p_W_tool.size(), " tool points for ", link_solids_W.size(),
-                       " waypoints");
+void addCapsules(ViewContent& view, const std::vector<Capsule>& capsules_W,
+                 const Eigen::Vector3d& rgb, double opacity, int segments) {
+  checkOpacity(opacity, "addCapsules");
+  // Display tessellation through the scene shapes: an open tube and two spheres per capsule.
+  scenes::Scene shapes;
+  for (const Capsule& c : capsules_W) {
+    ARTISAN_THROW_UNLESS(c.radius_m > 0 && c.p_A_W.allFinite() && c.p_B_W.allFinite(),
+                         "addCapsules: bad capsule of radius ", c.radius_m);
+    for (const Eigen::Vector3d& p_W : {c.p_A_W, c.p_B_W}) {
+      scenes::Object end;
+      end.X_WO = Eigen::Translation3d(p_W);
+      end.shape = scenes::Sphere{c.radius_m};
+      shapes.objects.push_back(end);
+    }
+    const Eigen::Vector3d axis = c.p_B_W - c.p_A_W;
+    if (axis.norm() > 1e-9) {
+      scenes::Object tube;
+      tube.X_WO = Eigen::Translation3d(0.5 * (c.p_A_W + c.p_B_W)) *
+                  Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis);
+      tube.shape = scenes::Cylinder{c.radius_m, axis.norm(), false};
+      shapes.objects.push_back(tube);
+    }
+  }
+  SceneMeshParams params;
+  params.circle_segments = segments;
+  ColoredMesh mesh;
+  mesh.soup = tessellateScene(shapes, params);
+  mesh.opacity = opacity;
+  mesh.triangle_rgb.assign(mesh.soup.triangles.size(), rgb.cwiseMax(0.0).cwiseMin(1.0));
+  view.meshes.push_back(std::move(mesh));
+}
+
+namespace {
+
+template <typename Geometry, typename AddPose>
+void addPath(ViewContent& view, const std::vector<Geometry>& poses,
+             const std::vector<Eigen::Vector3d>& p_W_tool_trace, const PathStyle& style,
+             const AddPose& add_pose) {
+  ARTISAN_THROW_UNLESS(p_W_tool_trace.empty() || p_W_tool_trace.size() >= 2,
+                       "addRobotPath: a tool trace needs at least 2 points, got ",
+                       p_W_tool_trace.size());
   checkOpacity(style.intermediate_opacity, "addRobotPath");
-  const std::size_t n = link_solids_W.size();
+  const std::size_t n = poses.size();
   for (std::size_t k = 0; k < n; ++k) {
     const double t = n > 1 ? static_cast<double>(k) / static_cast<double>(n - 1) : 0.0;
     const bool end = k == 0 || k + 1 == n;
-    addSolids(view, link_solids_W[k], lerp(style.start_rgb, style.end_rgb, t),
-              end ? 1.0 : style.intermediate_opacity, style.cylinder_segments);
+    add_pose(poses[k], lerp(style.start_rgb, style.end_rgb, t),
+             end ? 1.0 : style.intermediate_opacity);
   }
-  if (p_W_tool.size() >= 2) {
+  if (!p_W_tool_trace.empty()) {
     Polyline trace = style.tool_trace;
-    trace.points_W = p_W_tool;
+    trace.points_W = p_W_tool_trace;
     view.polylines.push_back(std::move(trace));
   }
+}
+
+}  // namespace
+
+void addRobotPath(ViewContent& view, const std::vector<std::vector<Solid>>& link_solids_W,
+                  const std::vector<Eigen::Vector3d>& p_W_tool_trace, const PathStyle& style) {
+  addPath(view, link_solids_W, p_W_tool_trace, style,
+          [&](const std::vector<Solid>& solids, const Eigen::Vector3d& rgb, double opacity) {
+            addSolids(view, solids, rgb, opacity, style.segments);
+          });
+}
+
+void addRobotPath(ViewContent& view, const std::vector<std::vector<Capsule>>& link_capsules_W,
+                  const std::vector<Eigen::Vector3d>& p_W_tool_trace, const PathStyle& style) {
+  addPath(view, link_capsules_W, p_W_tool_trace, style,
+          [&](const std::vector<Capsule>& capsules, const Eigen::Vector3d& rgb, double opacity) {
+            addCapsules(view, capsules, rgb, opacity, style.segments);
+          });
 }
 
 std::array<std::uint8_t, 3> RgbImage::at(int x_px, int y_px) const {

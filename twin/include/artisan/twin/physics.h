@@ -6,8 +6,8 @@
 /// part dropped here land on the reconstructed grating, or fall through a gap?"
 ///
 /// Bullet (3.24, single precision in Debian) is hidden behind this header: the public API speaks
-/// Artisan's types. Bullet keeps a collision margin and allows a small resting penetration, so
-/// rest heights agree with the analytic ones to a few millimetres, not exactly (see the test).
+/// Artisan's types. Bullet allows a small resting penetration and works in single precision, so
+/// rest heights agree with the analytic ones to within a millimetre, not exactly (see the test).
 
 #include <Eigen/Core>
 #include <memory>

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "artisan/scenes/scene.h"
+#include "artisan/twin/collision_world.h"
 #include "artisan/twin/export.h"
 #include "artisan/twin/scene_mesh.h"
 #include "artisan/twin/solids.h"
@@ -109,22 +110,30 @@ void addScene(ViewContent& view, const scenes::Scene& scene, double opacity = 1.
 void addSolids(ViewContent& view, const std::vector<Solid>& solids_W, const Eigen::Vector3d& rgb,
                double opacity = 1.0, int cylinder_segments = 32);
 
+/// Appends capsules in W (the planning module's link geometry): a tube with two spheres.
+void addCapsules(ViewContent& view, const std::vector<Capsule>& capsules_W,
+                 const Eigen::Vector3d& rgb, double opacity = 1.0, int segments = 24);
+
 /// How a robot path is drawn: the robot at every waypoint, coloured from start_rgb to end_rgb.
 struct PathStyle {
   Eigen::Vector3d start_rgb{0.15, 0.7, 0.3};
   Eigen::Vector3d end_rgb{0.75, 0.2, 0.65};
   /// Opacity of the intermediate poses, (0, 1]; the first and last poses are opaque.
   double intermediate_opacity = 0.45;
-  int cylinder_segments = 24;  ///< >= 8
-  Polyline tool_trace;         ///< style of the tool polyline (its points are ignored)
+  int segments = 24;    ///< around cylinders and capsules, >= 8
+  Polyline tool_trace;  ///< style of the tool polyline (its points are ignored)
 };
 
-/// The hook for path previews (planning module): `link_solids_W[k]` are the robot's link solids
-/// in W at waypoint k (e.g. from forward kinematics); `p_W_tool` (empty, or one point per
-/// waypoint) is the end-effector position, drawn as a polyline. Throws if p_W_tool is neither
-/// empty nor the same length as link_solids_W.
+/// The hooks for path previews (planning module): `link_solids_W[k]` (or `link_capsules_W[k]`)
+/// is the robot's link geometry in W at waypoint k, e.g. from forward kinematics.
+/// `p_W_tool_trace` (empty, or >= 2 points, e.g. the end effector sampled along the path) is
+/// drawn as a polyline on top.
 void addRobotPath(ViewContent& view, const std::vector<std::vector<Solid>>& link_solids_W,
-                  const std::vector<Eigen::Vector3d>& p_W_tool = {}, const PathStyle& style = {});
+                  const std::vector<Eigen::Vector3d>& p_W_tool_trace = {},
+                  const PathStyle& style = {});
+void addRobotPath(ViewContent& view, const std::vector<std::vector<Capsule>>& link_capsules_W,
+                  const std::vector<Eigen::Vector3d>& p_W_tool_trace = {},
+                  const PathStyle& style = {});
 
 /// An 8-bit RGB picture, row-major, row 0 at the top, 3 bytes per pixel.
 struct RgbImage {
