@@ -60,11 +60,18 @@ FrameFiles saveFrame(const std::filesystem::path& dir, const std::string& stem,
 
   std::vector<std::uint8_t> range(n, 0), reflectance(n, 0), label_rgb(3 * n, 0);
   std::vector<std::uint16_t> label_index(n, 0);
-  const double span_m = params.max_range_m - params.min_range_m;
+  // Contrast: the frame's own nearest..furthest return (within the range window).
+  double near_m = params.max_range_m, far_m = params.min_range_m;
+  for (const double r : frame.range_m) {
+    if (!std::isfinite(r)) continue;
+    near_m = std::min(near_m, r);
+    far_m = std::max(far_m, r);
+  }
+  const double span_m = std::max(far_m - near_m, 1e-3);
   for (std::size_t i = 0; i < n; ++i) {
     const double r = frame.range_m[i];
     if (std::isfinite(r)) {
-      const double near_to_far = std::clamp((r - params.min_range_m) / span_m, 0.0, 1.0);
+      const double near_to_far = std::clamp((r - near_m) / span_m, 0.0, 1.0);
       range[i] = static_cast<std::uint8_t>(std::lround(255.0 - 239.0 * near_to_far));
       const double rho = std::isfinite(scan.intensity[i]) ? scan.intensity[i] : 0.0;
       reflectance[i] =

@@ -196,7 +196,7 @@ struct FrameFiles {
 };
 
 /// Writes the frame's PCD and pictures into `dir` (which must exist), each atomically.
-/// The range picture maps [min_range_m, max_range_m] of `params` to 255 .. 16.
+/// The range picture maps the frame's nearest .. furthest return to gray 255 .. 16 (0 = none).
 FrameFiles saveFrame(const std::filesystem::path& dir, const std::string& stem,
                      const SimulatedFrame& frame, const ScannerParams& params);
 
