@@ -17,8 +17,7 @@ void writePgm16(const std::filesystem::path& path, int width, int height,
   const std::size_t n = static_cast<std::size_t>(width) * height;
   ARTISAN_THROW_UNLESS(values.size() == n, path.string(), ": PGM buffer holds ", values.size(),
                        " values, expected ", n);
-  std::string bytes =
-      "P5\n" + std::to_string(width) + " " + std::to_string(height) + "\n65535\n";
+  std::string bytes = "P5\n" + std::to_string(width) + " " + std::to_string(height) + "\n65535\n";
   bytes.reserve(bytes.size() + 2 * n);
   for (const std::uint16_t v : values) {
     bytes += static_cast<char>(v >> 8);
@@ -64,8 +63,8 @@ Pgm16 readPgm(const std::filesystem::path& path) {
   ++pos;  // the single whitespace byte after maxval
   const std::size_t n = static_cast<std::size_t>(pgm.width) * pgm.height;
   const std::size_t sample_bytes = maxval < 256 ? 1 : 2;
-  ARTISAN_THROW_UNLESS(pos <= bytes.size() && bytes.size() - pos >= n * sample_bytes,
-                       path.string(), ": truncated PGM data");
+  ARTISAN_THROW_UNLESS(pos <= bytes.size() && bytes.size() - pos >= n * sample_bytes, path.string(),
+                       ": truncated PGM data");
   pgm.values.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto hi = static_cast<unsigned char>(bytes[pos + i * sample_bytes]);
