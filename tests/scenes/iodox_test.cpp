@@ -98,10 +98,11 @@ TEST(Iodox, DefaultCellHasTheStatedDimensions) {
   EXPECT_GE(valves, 7);
   EXPECT_GT(pumps, 0);
   EXPECT_EQ(boxes, 2);
+  EXPECT_EQ(scene.description.find("left out"), std::string::npos) << scene.description;
 }
 
 TEST(Iodox, PipesDoNotInterpenetrateOtherLinesTheFrameOrTheGrating) {
-  for (std::uint64_t seed : {1u, 2u, 3u}) {
+  for (std::uint64_t seed : {13u, 1u, 2u}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     IodoxParams params;
     params.seed = seed;

@@ -8,7 +8,8 @@
 /// the frame; the routing tries square-cornered (Manhattan) routes in a seeded random order and
 /// keeps the first that clears everything placed so far by `pipe_clearance_m` (checked on the
 /// exact signed distance at axis samples). A line with no clear route is left out and named in
-/// the scene description (none are with the default parameters).
+/// the scene description (with the default seed 13 all 10 lines route; other seeds may leave
+/// one or two out).
 ///
 /// Frame: W, z up, origin at the floor under one corner column, the cell spanning
 /// [0, width_x_m] x [0, depth_y_m] (column centre lines) and [0, stories * story_height_m].
@@ -24,7 +25,7 @@ namespace artisan::scenes {
 struct IodoxParams {
   /// Varies equipment sizes (+-10 %), the order in which routes are tried, and the layout's
   /// rotation about the cell's vertical centre line (multiples of 90 deg).
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 13;
   int stories = 3;                 ///< [2, 4]
   double story_height_m = 2.4384;  ///< 8 ft, > 2 m
   double width_x_m = 4.2672;       ///< column centre lines in x, 14 ft, [3, 8] m
