@@ -1,0 +1,142 @@
+/// `artisan model SCAN.pcd... [--roi r0,c0,r1,c1] [--debug-dir D] [--json] -o world.json`:
+/// reconstructs planes and cylinders from frames of one pose (the paper's modeling chain).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "artisan/common/error.h"
+#include "artisan/common/pcd_io.h"
+#include "artisan/common/png.h"
+#include "artisan/modeling/reconstruct.h"
+#include "artisan/twin/world_model.h"
+#include "cli_util.h"
+#include "command.h"
+
+namespace artisan::cli {
+namespace {
+
+struct ModelOptions {
+  std::vector<std::string> scans;
+  std::string roi;
+  std::string debug_dir;
+  std::string output;
+  bool json = false;
+  double sigma_m = 0.0;
+};
+
+std::string describe(const modeling::Primitive& p) {
+  char buf[256];
+  if (const auto* c = std::get_if<modeling::CylinderPrimitive>(&p.shape)) {
+    std::snprintf(buf, sizeof buf, "r %.4f m (quadric %.4f)  axis (%.3f %.3f %.3f)  len %.3f m",
+                  c->radius_m, c->radius_quadric_m, c->axis_direction_F.x(),
+                  c->axis_direction_F.y(), c->axis_direction_F.z(),
+                  c->extent_max_m - c->extent_min_m);
+  } else if (const auto* pl = std::get_if<modeling::PlanePrimitive>(&p.shape)) {
+    std::snprintf(buf, sizeof buf, "n (%.3f %.3f %.3f)  d %.4f m", pl->normal_F.x(),
+                  pl->normal_F.y(), pl->normal_F.z(), pl->offset_m);
+  } else {
+    std::snprintf(buf, sizeof buf, "unclassified quadric");
+  }
+  return buf;
+}
+
+void runModel(const ModelOptions& o) {
+  std::vector<OrganizedScan> frames;
+  frames.reserve(o.scans.size());
+  for (const std::string& path : o.scans) frames.push_back(readPcd(path));
+  modeling::ReconstructionParams params;
+  if (!o.roi.empty()) {
+    const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
+    for (double x : v) {
+      ARTISAN_THROW_UNLESS(x == std::floor(x), "--roi: pixel indices must be integers, got ", x);
+    }
+    params.roi.row_begin = static_cast<int>(v[0]);
+    params.roi.col_begin = static_cast<int>(v[1]);
+    params.roi.row_end = static_cast<int>(v[2]);
+    params.roi.col_end = static_cast<int>(v[3]);
+  }
+  params.sigma_m = o.sigma_m;
+  const modeling::ModelResult result = modeling::reconstruct(frames, params);
+
+  twin::WorldModel world;
+  for (const modeling::Primitive& p : result.primitives) {
+    twin::WorldPrimitive wp;
+    wp.primitive = p;
+    wp.status = twin::Status::kCandidate;
+    wp.source_scans = o.scans;
+    world.primitives.push_back(std::move(wp));
+  }
+  twin::saveWorld(world, o.output);
+
+  if (!o.debug_dir.empty()) {
+    ensureDirectory(o.debug_dir);
+    for (const modeling::DebugImage& d : modeling::debugImages(result)) {
+      writePngRgb8(std::filesystem::path(o.debug_dir) / (d.name + ".png"), d.image.width,
+                   d.image.height, d.image.rgb);
+    }
+  }
+
+  if (o.json) {
+    nlohmann::json j;
+    j["output"] = o.output;
+    j["sigma_m"] = result.sigma_m;
+    j["mesh_vertices"] = result.mesh_vertices;
+    j["planar_regions"] = result.planar_regions;
+    j["quadric_regions"] = result.quadric_regions;
+    for (const auto& t : result.timings) j["timings_s"][t.stage] = t.seconds;
+    j["primitives"] = nlohmann::json::parse(twin::worldToJsonString(world))["primitives"];
+    for (const auto& r : result.rejected) {
+      j["rejected"].push_back({{"region", r.region},
+                               {"kind", r.kind},
+                               {"reason", r.reason},
+                               {"points", r.point_count}});
+    }
+    std::printf("%s\n", j.dump(2).c_str());
+    return;
+  }
+  std::printf(
+      "%zu frame(s), ROI %dx%d at (%d,%d), sigma %.4f m, %zu mesh vertices, %zu planar "
+      "and %zu quadric regions\n",
+      frames.size(), result.roi.rows, result.roi.cols, result.roi.row0, result.roi.col0,
+      result.sigma_m, result.mesh_vertices, result.planar_regions, result.quadric_regions);
+  std::printf("%-8s %8s %9s  %s\n", "id", "points", "rms_m", "parameters");
+  for (const modeling::Primitive& p : result.primitives) {
+    std::printf("%-8s %8zu %9.4f  %s\n", p.id.c_str(), p.point_count, p.fit_rms_m,
+                describe(p).c_str());
+  }
+  double total = 0;
+  for (const auto& t : result.timings) total += t.seconds;
+  std::printf("%zu rejected candidate(s); %.0f ms; wrote %s\n", result.rejected.size(), total * 1e3,
+              o.output.c_str());
+}
+
+void addModelCommand(CLI::App& app) {
+  auto options = std::make_shared<ModelOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "model", "Reconstruct planes and cylinders from scan frames of one pose (PCD files)");
+  cmd->add_option("scans", options->scans, "Organized PCD frames from one sensor pose")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--roi", options->roi,
+                  "Region of interest r0,c0,r1,c1: rows [r0,r1), columns [c0,c1); whole image "
+                  "by default");
+  cmd->add_option("--sigma", options->sigma_m,
+                  "Range noise of the averaged image, metres (default: estimated)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--debug-dir", options->debug_dir,
+                  "Write a PNG per stage (smoothed range, mesh, planar and quadric regions)");
+  cmd->add_flag("--json", options->json, "Print the result as JSON");
+  cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
+  cmd->callback([options] { runModel(*options); });
+}
+
+}  // namespace
+
+ARTISAN_REGISTER_COMMAND(30, addModelCommand);
+
+}  // namespace artisan::cli

@@ -1,0 +1,208 @@
+#include "artisan/modeling/reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "testbed.h"
+
+namespace artisan::modeling {
+namespace {
+
+using testing::Cylinder;
+using testing::Rectangle;
+using testing::Scene;
+using testing::SphericalScanner;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+// Targets of issue 5 at the paper's noise (6 cm per frame) after 16-frame averaging.
+constexpr double kPlaneNormalTolRad = 1.0 * kDeg;
+constexpr double kPlaneOffsetTolM = 0.01;
+constexpr double kPaperSigmaM = 0.06;
+constexpr int kPaperFrames = 16;
+
+std::vector<const CylinderPrimitive*> cylinders(const ModelResult& r) {
+  std::vector<const CylinderPrimitive*> out;
+  for (const Primitive& p : r.primitives) {
+    if (const auto* c = std::get_if<CylinderPrimitive>(&p.shape)) out.push_back(c);
+  }
+  return out;
+}
+
+/// The plane primitive (largest support) closest in normal to `normal`.
+const PlanePrimitive* matchPlane(const ModelResult& r, const Eigen::Vector3d& normal) {
+  const PlanePrimitive* best = nullptr;
+  std::size_t best_points = 0;
+  for (const Primitive& p : r.primitives) {
+    const auto* pl = std::get_if<PlanePrimitive>(&p.shape);
+    if (pl == nullptr || pl->normal_F.dot(normal) < std::cos(10 * kDeg)) continue;
+    if (p.point_count > best_points) {
+      best = pl;
+      best_points = p.point_count;
+    }
+  }
+  return best;
+}
+
+SphericalScanner smallScanner(double sigma_m) {
+  SphericalScanner s;
+  s.width = 128;
+  s.height = 128;
+  s.fov_h_rad = s.fov_v_rad = 30 * kDeg;  // the Perceptron's angular spacing, half the image
+  s.sigma_m = sigma_m;
+  s.X_FS = testing::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  return s;
+}
+
+TEST(Roi, OutsideTheImageThrowsWithTheValue) {
+  RoiParams roi;
+  roi.row_end = 300;
+  try {
+    resolveRoi(roi, 256, 256);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("300"), std::string::npos) << e.what();
+  }
+  roi = RoiParams{};
+  roi.col_begin = -1;
+  EXPECT_THROW(resolveRoi(roi, 256, 256), Error);
+  const PixelRect whole = resolveRoi(RoiParams{}, 64, 32);
+  EXPECT_EQ(whole.rows, 32);
+  EXPECT_EQ(whole.cols, 64);
+}
+
+TEST(Reconstruct, NoFramesAndMismatchedPosesThrow) {
+  EXPECT_THROW(reconstruct({}, {}), Error);
+  Scene scene;
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(5, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 3, 3});
+  auto frames = testing::scanFrames(scene, smallScanner(0.01), 2, 1);
+  frames[1].X_FS.translation().x() += 0.5;
+  EXPECT_THROW(reconstruct(frames, {}), Error);
+}
+
+TEST(Reconstruct, TiltedPlaneAtPaperNoise) {
+  const Eigen::Vector3d n = Eigen::Vector3d(-1.0, 0.3, 0.2).normalized();  // towards sensor
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d v = n.cross(u);
+  Scene scene;
+  scene.rectangles.push_back({Eigen::Vector3d(5.0, 0.2, -0.1), u, v, 4, 4});
+  const auto frames = testing::scanFrames(scene, smallScanner(kPaperSigmaM), kPaperFrames, 42);
+  const ModelResult r = reconstruct(frames, {});
+  EXPECT_TRUE(cylinders(r).empty()) << "a plane must not produce cylinders";
+  const PlanePrimitive* pl = matchPlane(r, n);
+  ASSERT_NE(pl, nullptr);
+  EXPECT_LT(std::acos(std::min(1.0, pl->normal_F.dot(n))), kPlaneNormalTolRad);
+  EXPECT_NEAR(pl->offset_m, n.dot(Eigen::Vector3d(5.0, 0.2, -0.1)), kPlaneOffsetTolM);
+  EXPECT_GE(pl->boundary_F.size(), 3u);
+}
+
+TEST(Reconstruct, TwoPlanesAtACrease) {
+  // A box corner seen from outside: two faces meeting at 90 degrees, 5 m away.
+  const Eigen::Vector3d n1 = Eigen::Vector3d(-1, -1, 0).normalized();
+  const Eigen::Vector3d n2 = Eigen::Vector3d(-1, 1, 0).normalized();
+  const Eigen::Vector3d corner(5.0, 0, 0);
+  Scene scene;
+  const Eigen::Vector3d u1 = n1.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d u2 = n2.cross(Eigen::Vector3d::UnitZ()).normalized();
+  // Each face extends 1.5 m from the corner edge along its own in-plane direction.
+  const Eigen::Vector3d d1 = u1.dot(Eigen::Vector3d(0, -1, 0)) > 0 ? u1 : -u1;
+  const Eigen::Vector3d d2 = u2.dot(Eigen::Vector3d(0, 1, 0)) > 0 ? u2 : -u2;
+  scene.rectangles.push_back({corner + 0.75 * d1, d1, Eigen::Vector3d::UnitZ(), 0.75, 1.5});
+  scene.rectangles.push_back({corner + 0.75 * d2, d2, Eigen::Vector3d::UnitZ(), 0.75, 1.5});
+  const auto frames = testing::scanFrames(scene, smallScanner(kPaperSigmaM), kPaperFrames, 5);
+  const ModelResult r = reconstruct(frames, {});
+  EXPECT_TRUE(cylinders(r).empty()) << "a crease is not a pipe";
+  for (const Eigen::Vector3d& n : {n1, n2}) {
+    const PlanePrimitive* pl = matchPlane(r, n);
+    ASSERT_NE(pl, nullptr) << "face with normal " << n.transpose();
+    EXPECT_LT(std::acos(std::min(1.0, pl->normal_F.dot(n))), kPlaneNormalTolRad);
+    EXPECT_NEAR(pl->offset_m, n.dot(corner), kPlaneOffsetTolM);
+  }
+}
+
+TEST(Reconstruct, CylinderSeenFromOneSide) {
+  Scene scene;
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(6.0, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 4, 4});
+  const double radius = 0.10;
+  scene.cylinders.push_back(
+      {Eigen::Vector3d(5.0, 0.1, -1.2), Eigen::Vector3d::UnitZ(), radius, 2.4});
+  const auto frames = testing::scanFrames(scene, smallScanner(kPaperSigmaM), kPaperFrames, 9);
+  const ModelResult r = reconstruct(frames, {});
+  const auto cyl = cylinders(r);
+  ASSERT_EQ(cyl.size(), 1u);
+  // 16 frames at 6 cm, ~10 px across: a few mm of radius sigma; 1 cm is 3+ sigma.
+  EXPECT_NEAR(cyl[0]->radius_m, radius, 0.01);
+  EXPECT_GT(std::abs(cyl[0]->axis_direction_F.z()), std::cos(2 * kDeg));
+  const Eigen::Vector3d c = cyl[0]->axis_point_F;
+  EXPECT_NEAR(c.x(), 5.0, 0.02);
+  EXPECT_NEAR(c.y(), 0.1, 0.02);
+}
+
+TEST(Reconstruct, TJointGivesTwoCylinders) {
+  Scene scene;
+  scene.cylinders.push_back({Eigen::Vector3d(5.0, -1.5, 0.0), Eigen::Vector3d::UnitY(), 0.08, 3.0});
+  scene.cylinders.push_back({Eigen::Vector3d(5.0, 0.3, 0.0), Eigen::Vector3d::UnitZ(), 0.06, 1.5});
+  const auto frames = testing::scanFrames(scene, smallScanner(0.02), kPaperFrames, 13);
+  const ModelResult r = reconstruct(frames, {});
+  const auto cyl = cylinders(r);
+  ASSERT_EQ(cyl.size(), 2u);
+  int horizontal = 0;
+  int vertical = 0;
+  for (const auto* c : cyl) {
+    if (std::abs(c->axis_direction_F.y()) > std::cos(3 * kDeg)) {
+      ++horizontal;
+      EXPECT_NEAR(c->radius_m, 0.08, 0.01);
+    }
+    if (std::abs(c->axis_direction_F.z()) > std::cos(3 * kDeg)) {
+      ++vertical;
+      EXPECT_NEAR(c->radius_m, 0.06, 0.01);
+    }
+  }
+  EXPECT_EQ(horizontal, 1);
+  EXPECT_EQ(vertical, 1);
+}
+
+TEST(Reconstruct, PaperTable1Testbed) {
+  const testing::Testbed tb = testing::makeTestbed(kPaperSigmaM);
+  const auto frames = testing::scanFrames(tb.scene, tb.scanner, kPaperFrames, 2026);
+  const ModelResult r = reconstruct(frames, {});
+  const PlanePrimitive* wall = matchPlane(r, tb.wall_normal);
+  ASSERT_NE(wall, nullptr) << "flat region F";
+  EXPECT_LT(std::acos(std::min(1.0, wall->normal_F.dot(tb.wall_normal))), kPlaneNormalTolRad);
+  EXPECT_NEAR(wall->offset_m, tb.wall_offset_m, kPlaneOffsetTolM);
+  struct Pipe {
+    const char* name;
+    double radius_m;
+    double paper_m;
+    Eigen::Vector3d axis;
+  };
+  const Pipe pipes[] = {{"A", testing::kRadiusA, 0.035, Eigen::Vector3d::UnitZ()},
+                        {"B", testing::kRadiusB, 0.068, Eigen::Vector3d::UnitY()},
+                        {"C", testing::kRadiusC, 0.117, Eigen::Vector3d::UnitY()}};
+  const auto cyl = cylinders(r);
+  EXPECT_EQ(cyl.size(), 3u) << "no false cylinders";
+  for (const Pipe& pipe : pipes) {
+    const CylinderPrimitive* found = nullptr;
+    for (const auto* c : cyl) {
+      if (std::abs(c->axis_direction_F.dot(pipe.axis)) > std::cos(5 * kDeg) &&
+          std::abs(c->radius_m - pipe.radius_m) < 0.35 * pipe.radius_m) {
+        found = c;
+      }
+    }
+    ASSERT_NE(found, nullptr) << "pipe " << pipe.name;
+    std::printf("pipe %s: true %.1f cm, paper %.1f cm, quadric %.1f cm, refined %.1f cm\n",
+                pipe.name, 100 * pipe.radius_m, 100 * pipe.paper_m, 100 * found->radius_quadric_m,
+                100 * found->radius_m);
+    // The refined radius is the along-ray ML fit; 1.5 cm averaged noise on 4-12 px wide pipes.
+    EXPECT_NEAR(found->radius_m, pipe.radius_m, 0.015) << pipe.name;
+  }
+}
+
+}  // namespace
+}  // namespace artisan::modeling
