@@ -31,7 +31,7 @@ std::vector<double> numbers(const json& value, const std::string& origin, const 
                        expected_size, " values, got ", value.size());
   std::vector<double> out;
   for (std::size_t i = 0; i < value.size(); ++i)
-    out.push_back(number(value[i], origin, what + "[" + std::to_string(i) + "]"));
+    out.push_back(number(value[i], origin, ::artisan::internal::concat(what, "[", i, "]")));
   return out;
 }
 
@@ -114,7 +114,7 @@ Path pathFromJson(const std::string& text, const std::string& origin) {
   ARTISAN_THROW_UNLESS(waypoints.is_array() && !waypoints.empty(), origin,
                        ": \"waypoints\" must be a non-empty array");
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
-    const auto q = numbers(waypoints[i], origin, "waypoints[" + std::to_string(i) + "]",
+    const auto q = numbers(waypoints[i], origin, ::artisan::internal::concat("waypoints[", i, "]"),
                            path.joint_names.size());
     path.waypoints.push_back(
         Eigen::Map<const Eigen::VectorXd>(q.data(), static_cast<Eigen::Index>(q.size())));
@@ -135,7 +135,7 @@ Path loadPath(const std::filesystem::path& file) {
   ARTISAN_THROW_UNLESS(in.good(), "path file ", file.string(), ": cannot open");
   std::stringstream text;
   text << in.rdbuf();
-  return pathFromJson(text.str(), "path file " + file.string());
+  return pathFromJson(text.str(), ::artisan::internal::concat("path file ", file.string()));
 }
 
 }  // namespace artisan::planning

@@ -126,8 +126,9 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 
 std::string describe(const CollisionReport& report) {
   if (!report.other_link.empty())
-    return report.link + " touches " + report.other_link + " (self-collision)";
-  return report.link + " touches " + report.obstacle;
+    return ::artisan::internal::concat(report.link, " touches ", report.other_link,
+                                       " (self-collision)");
+  return ::artisan::internal::concat(report.link, " touches ", report.obstacle);
 }
 
 }  // namespace
@@ -199,13 +200,13 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
 
   if (auto hit = findCollision(robot, world, request.q_start, params.check_self_collision)) {
     result.status = PlanStatus::kStartInCollision;
-    result.reason = "start in collision: " + internal::describe(*hit);
+    result.reason = ::artisan::internal::concat("start in collision: ", internal::describe(*hit));
     result.collision = std::move(hit);
     return result;
   }
   if (auto hit = findCollision(robot, world, request.q_goal, params.check_self_collision)) {
     result.status = PlanStatus::kGoalInCollision;
-    result.reason = "goal in collision: " + internal::describe(*hit);
+    result.reason = ::artisan::internal::concat("goal in collision: ", internal::describe(*hit));
     result.collision = std::move(hit);
     return result;
   }
@@ -250,10 +251,10 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
     result.status = PlanStatus::kTimeout;
     std::string detail = status.asString();
     if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
-      detail +=
-          ", closest state " + std::to_string(pdef->getSolutionDifference()) + " rad from the goal";
-    result.reason = "no solution within " + std::to_string(params.timeout_s) + " s with " +
-                    params.planner + " (" + detail + ")";
+      detail = ::artisan::internal::concat(detail, ", closest state ",
+                                           pdef->getSolutionDifference(), " rad from the goal");
+    result.reason = ::artisan::internal::concat("no solution within ", params.timeout_s, " s with ",
+                                                params.planner, " (", detail, ")");
     return result;
   }
 
@@ -279,8 +280,9 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
   }
   result.path_length_rad = pathLength(result.path);
   result.status = PlanStatus::kSolved;
-  result.reason = "solved by " + params.planner + " in " + std::to_string(result.planning_time_s) +
-                  " s, " + std::to_string(result.path.waypoints.size()) + " waypoints";
+  result.reason =
+      ::artisan::internal::concat("solved by ", params.planner, " in ", result.planning_time_s,
+                                  " s, ", result.path.waypoints.size(), " waypoints");
   return result;
 }
 

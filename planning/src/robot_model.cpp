@@ -3,6 +3,7 @@
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <kdl/chain.hpp>
@@ -348,9 +349,31 @@ RobotModel loadRobot(const std::filesystem::path& urdf_path) {
   ARTISAN_THROW_UNLESS(in.good(), "robot file ", urdf_path.string(), ": cannot open");
   std::stringstream text;
   text << in.rdbuf();
-  RobotModel robot = parseRobot(text.str(), "robot file " + urdf_path.string());
+  RobotModel robot =
+      parseRobot(text.str(), ::artisan::internal::concat("robot file ", urdf_path.string()));
   robot.source_path_ = urdf_path;
   return robot;
+}
+
+std::filesystem::path resolveRobot(const std::string& name_or_path,
+                                   const std::filesystem::path& source_dir) {
+  namespace fs = std::filesystem;
+  if (fs::is_regular_file(name_or_path)) return name_or_path;
+  const fs::path dir = source_dir / "robots";
+  for (const fs::path& candidate :
+       {dir / ::artisan::internal::concat(name_or_path, ".urdf"),
+        dir / ::artisan::internal::concat("artisan_", name_or_path, ".urdf")}) {
+    if (fs::is_regular_file(candidate)) return candidate;
+  }
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.path().extension() == ".urdf") names.push_back(entry.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string known;
+  for (const auto& name : names) known.append(known.empty() ? "" : ", ").append(name);
+  ARTISAN_THROW("robot '", name_or_path, "' is neither a file nor a bundled robot (bundled in ",
+                dir.string(), ": ", known.empty() ? "none" : known, "; \"arm\" = artisan_arm)");
 }
 
 Eigen::Isometry3d basePoseFromXyzYaw(double x_m, double y_m, double z_m, double yaw_rad) {

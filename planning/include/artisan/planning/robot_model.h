@@ -136,6 +136,12 @@ RobotModel loadRobot(const std::filesystem::path& urdf_path);
 /// The same from URDF text; `origin` names it in messages.
 RobotModel parseRobot(const std::string& urdf_xml, const std::string& origin);
 
+/// Maps a robot argument to a URDF file: an existing file is itself; otherwise a bundled name,
+/// <source_dir>/robots/<name>.urdf or <source_dir>/robots/artisan_<name>.urdf ("arm" is the
+/// 6-DOF artisan_arm). Throws artisan::Error listing the bundled robots when neither matches.
+std::filesystem::path resolveRobot(const std::string& name_or_path,
+                                   const std::filesystem::path& source_dir);
+
 /// X_WB from x, y, z (m) and yaw about z (rad): a mobile base on a level floor.
 Eigen::Isometry3d basePoseFromXyzYaw(double x_m, double y_m, double z_m, double yaw_rad);
 
