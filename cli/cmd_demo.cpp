@@ -84,16 +84,23 @@ double floorHeightFromModel(const twin::WorldModel& world, const Eigen::Vector3d
   return std::isfinite(floor_z) ? floor_z : 0.0;
 }
 
-/// The pipe the arm will approach: the reconstructed cylinder with the most points.
+/// The pipe the arm will approach: the reconstructed cylinder with the most points among those
+/// of pipe size (radius <= kMaxPipeRadius_m: 8" insulated lines), else among all cylinders
+/// (tanks).
 int targetCylinder(const twin::WorldModel& world) {
+  constexpr double kMaxPipeRadius_m = 0.15;
   int best = -1;
   std::size_t best_points = 0;
+  bool best_is_pipe = false;
   for (std::size_t i = 0; i < world.primitives.size(); ++i) {
     const auto& p = world.primitives[i].primitive;
-    if (std::holds_alternative<modeling::CylinderPrimitive>(p.shape) &&
-        p.point_count > best_points) {
+    const auto* cyl = std::get_if<modeling::CylinderPrimitive>(&p.shape);
+    if (cyl == nullptr) continue;
+    const bool is_pipe = cyl->radius_m <= kMaxPipeRadius_m;
+    if ((is_pipe && !best_is_pipe) || (is_pipe == best_is_pipe && p.point_count > best_points)) {
       best = static_cast<int>(i);
       best_points = p.point_count;
+      best_is_pipe = is_pipe;
     }
   }
   return best;
@@ -152,9 +159,9 @@ Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& wo
   };
   // Walk from the scanner towards the pipe; stand at the nearest free spot within reach.
   constexpr double kStep_m = 0.1;
-  constexpr double kStandOff_m = 0.8;  // base-to-pipe horizontal distance aimed at
+  constexpr double kStandOff_m = 0.6;  // base-to-pipe-surface horizontal distance aimed at
   bool placed = false;
-  for (double s = std::max(horizontal - kStandOff_m, 0.0); s >= 0.0; s -= kStep_m) {
+  for (double s = std::max(horizontal - pipe.radius_m - kStandOff_m, 0.0); s >= 0.0; s -= kStep_m) {
     const Eigen::Vector3d p_WB = p_WS + towards * s;
     robot.setBasePose(planning::basePoseFromXyzYaw(p_WB.x(), p_WB.y(), floor_z + 0.05, yaw));
     if (free(q_mid, 0.05)) {

@@ -23,3 +23,8 @@ artisan_module_tests(twin artisan_twin assimp::assimp)
 artisan_module_tests(planning artisan_planning)
 # End-to-end tests: the whole chain against ground truth.
 artisan_module_tests(e2e artisan_sensorsim artisan_modeling artisan_twin artisan_planning)
+if(TARGET artisan_e2e_tests)
+  target_compile_definitions(artisan_e2e_tests PRIVATE ARTISAN_CLI="$<TARGET_FILE:artisan>")
+  add_dependencies(artisan_e2e_tests artisan)
+  target_link_libraries(artisan_e2e_tests PRIVATE nlohmann_json::nlohmann_json)
+endif()
