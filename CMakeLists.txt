@@ -13,6 +13,32 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(ARTISAN_WERROR "Treat warnings as errors" OFF)
 option(ARTISAN_BUILD_TESTS "Build the unit and end-to-end tests" ON)
 option(ARTISAN_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(ARTISAN_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+set(ARTISAN_SANITIZE "" CACHE STRING
+  "Sanitizers for every target: empty, 'address' (ASan + UBSan) or 'thread' (TSan)")
+set_property(CACHE ARTISAN_SANITIZE PROPERTY STRINGS "" address thread)
+
+# Sanitizers apply to every target (a sanitized library linked into an unsanitized test would
+# miss most reports), so they are the one thing set globally. scripts/ci-sanitizers uses them.
+if(ARTISAN_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+elseif(ARTISAN_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT ARTISAN_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "ARTISAN_SANITIZE must be empty, 'address' or 'thread', got "
+    "'${ARTISAN_SANITIZE}'")
+endif()
+if(ARTISAN_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ARTISAN_BUILD_FUZZERS needs clang (libFuzzer); configure with "
+      "-DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation for the libraries the fuzzers link; fuzz/ adds the libFuzzer main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings are set per target through this interface library, never globally.
 add_library(artisan_warnings INTERFACE)
@@ -69,4 +95,7 @@ endif()
 if(ARTISAN_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(ARTISAN_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -166,7 +167,11 @@ PcdHeader parseHeader(const std::string& file, std::string_view bytes,
                              ": malformed header: VIEWPOINT has a non-finite value");
       }
       Eigen::Quaterniond q_FS(v[3], v[4], v[5], v[6]);
-      const double norm = q_FS.norm();
+      // Scaled by the largest component first: (1e300, 0, 0, 0) is a valid unnormalised
+      // quaternion whose plain norm overflows to inf (and would normalise to zero).
+      const double largest = q_FS.coeffs().cwiseAbs().maxCoeff();
+      if (largest > 0.0) q_FS.coeffs() /= largest;
+      const double norm = largest > 0.0 ? q_FS.norm() * largest : 0.0;
       ARTISAN_THROW_UNLESS(norm > 1e-9, file,
                            ": malformed header: VIEWPOINT quaternion (qw qx qy qz) = (", v[3], " ",
                            v[4], " ", v[5], " ", v[6], ") has zero length");
@@ -241,6 +246,11 @@ PcdHeader parseHeader(const std::string& file, std::string_view bytes,
                        file, ": absurd size: WIDTH ", header.width, " x HEIGHT ", header.height,
                        " exceeds the limit of ", limits.max_points, " points");
   const std::size_t pixels = header.width * header.height;
+  // The data size (pixels x bytes per point, and twice that for the ascii size estimate) must
+  // fit in size_t: a header with thousands of COUNT 4096 fields would overflow it otherwise.
+  ARTISAN_THROW_UNLESS(header.point_bytes <= std::numeric_limits<std::size_t>::max() / 2 / pixels,
+                       file, ": absurd size: ", pixels, " points x ", header.point_bytes,
+                       " bytes per point");
   if (header.has_points) {
     ARTISAN_THROW_UNLESS(header.points == pixels, file, ": POINTS ", header.points,
                          " does not equal WIDTH*HEIGHT = ", header.width, "*", header.height, " = ",
@@ -452,6 +462,13 @@ void readBinaryLayout(const PcdHeader& header, const FieldMap& map, const char* 
   }
 }
 
+/// Where the PCD bytes come from: a file or memory. read(offset, bytes) returns exactly `bytes`
+/// bytes starting at `offset` (callers check against size first) or throws.
+struct ByteSource {
+  std::size_t size = 0;
+  std::function<std::string(std::size_t offset, std::size_t bytes)> read;
+};
+
 std::string readAll(const std::string& file, std::ifstream& in, std::size_t offset,
                     std::size_t bytes) {
   std::string data(bytes, '\0');
@@ -462,6 +479,9 @@ std::string readAll(const std::string& file, std::ifstream& in, std::size_t offs
                        in.gcount(), " of ", bytes, " data bytes");
   return data;
 }
+
+/// The largest expansion of PCL's LZF: a 3-byte back reference yields at most 264 bytes.
+constexpr std::size_t kLzfMaxExpansion = 88;
 
 void appendFloat(std::string& out, float value) {
   char buffer[32];
@@ -476,20 +496,15 @@ void appendFloat(std::string& out, float value) {
 
 }  // namespace
 
-OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& limits) {
-  const std::string file = path.string();
-  std::error_code ec;
-  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
-  ARTISAN_THROW_UNLESS(!ec, file, ": cannot read: ", ec.message());
-  std::ifstream in(path, std::ios::binary);
-  ARTISAN_THROW_UNLESS(in.good(), file, ": cannot open for reading");
+namespace {
 
-  const std::size_t head_bytes =
-      static_cast<std::size_t>(std::min<std::uintmax_t>(file_size, limits.max_header_bytes));
-  const std::string head = readAll(file, in, 0, head_bytes);
+OrganizedScan decodePcd(const std::string& file, const ByteSource& source,
+                        const PcdReadLimits& limits) {
+  const std::size_t head_bytes = std::min(source.size, limits.max_header_bytes);
+  const std::string head = source.read(0, head_bytes);
   const PcdHeader header = parseHeader(file, head, limits);
   const FieldMap map = mapFields(file, header);
-  const std::size_t available = static_cast<std::size_t>(file_size) - header.data_offset;
+  const std::size_t available = source.size - header.data_offset;
 
   // Check the claimed size against the file before allocating anything for the data.
   std::string data;
@@ -499,7 +514,7 @@ OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& li
       ARTISAN_THROW_UNLESS(available >= needed, file, ": truncated data: POINTS ", header.points,
                            " x ", header.point_bytes, " bytes = ", needed,
                            " bytes of binary data, but the file has only ", available);
-      data = readAll(file, in, header.data_offset, needed);
+      data = source.read(header.data_offset, needed);
       break;
     }
     case DataMode::kAscii: {
@@ -508,13 +523,13 @@ OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& li
       ARTISAN_THROW_UNLESS(available >= min_bytes, file, ": truncated data: POINTS ", header.points,
                            " ascii points need at least ", min_bytes,
                            " bytes, but the file has only ", available);
-      data = readAll(file, in, header.data_offset, available);
+      data = source.read(header.data_offset, available);
       break;
     }
     case DataMode::kBinaryCompressed: {
       ARTISAN_THROW_UNLESS(available >= 8, file,
                            ": truncated data: binary_compressed sizes missing after DATA");
-      const std::string sizes = readAll(file, in, header.data_offset, 8);
+      const std::string sizes = source.read(header.data_offset, 8);
       std::uint32_t compressed = 0, uncompressed = 0;
       std::memcpy(&compressed, sizes.data(), 4);
       std::memcpy(&uncompressed, sizes.data() + 4, 4);
@@ -525,7 +540,11 @@ OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& li
       ARTISAN_THROW_UNLESS(available - 8 >= compressed, file,
                            ": truncated data: binary_compressed block of ", compressed,
                            " bytes, but the file has only ", available - 8);
-      data = readAll(file, in, header.data_offset + 8, compressed);
+      // A tiny file must not make us allocate gigabytes: LZF cannot expand more than 88x.
+      ARTISAN_THROW_UNLESS(needed <= static_cast<std::size_t>(compressed) * kLzfMaxExpansion, file,
+                           ": corrupt binary_compressed data: ", compressed,
+                           " compressed bytes cannot hold ", needed, " bytes");
+      data = source.read(header.data_offset + 8, compressed);
       break;
     }
   }
@@ -549,6 +568,34 @@ OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& li
     }
   }
   return scan;
+}
+
+}  // namespace
+
+OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& limits) {
+  const std::string file = path.string();
+  std::error_code ec;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  ARTISAN_THROW_UNLESS(!ec, file, ": cannot read: ", ec.message());
+  std::ifstream in(path, std::ios::binary);
+  ARTISAN_THROW_UNLESS(in.good(), file, ": cannot open for reading");
+  ByteSource source;
+  source.size = static_cast<std::size_t>(file_size);
+  source.read = [&](std::size_t offset, std::size_t bytes) {
+    return readAll(file, in, offset, bytes);
+  };
+  return decodePcd(file, source, limits);
+}
+
+OrganizedScan readPcdFromMemory(std::string_view bytes, const std::string& source_name,
+                                const PcdReadLimits& limits) {
+  ByteSource source;
+  source.size = bytes.size();
+  source.read = [&](std::size_t offset, std::size_t count) {
+    ARTISAN_DEMAND(offset <= bytes.size() && count <= bytes.size() - offset);
+    return std::string(bytes.substr(offset, count));
+  };
+  return decodePcd(source_name, source, limits);
 }
 
 void writePcd(const std::filesystem::path& path, const OrganizedScan& scan, PcdEncoding encoding) {

@@ -1,8 +1,10 @@
 #include "artisan/common/pgm.h"
 
 #include <cctype>
+#include <charconv>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <string>
 
 #include "artisan/common/atomic_file.h"
@@ -30,10 +32,15 @@ Pgm16 readPgm(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   ARTISAN_THROW_UNLESS(in.good(), path.string(), ": cannot open PGM for reading");
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ARTISAN_THROW_UNLESS(!in.bad(), path.string(), ": read error");
+  return readPgmFromMemory(bytes, path.string());
+}
+
+Pgm16 readPgmFromMemory(std::string_view bytes, const std::string& source) {
   std::size_t pos = 0;
   // Header: magic, width, height, maxval, separated by whitespace (and # comments), then one
   // whitespace byte.
-  const auto next_token = [&]() -> std::string {
+  const auto next_token = [&]() -> std::string_view {
     while (pos < bytes.size()) {
       if (bytes[pos] == '#') {
         while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
@@ -47,24 +54,35 @@ Pgm16 readPgm(const std::filesystem::path& path) {
     while (pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[pos]))) ++pos;
     return bytes.substr(start, pos - start);
   };
-  ARTISAN_THROW_UNLESS(next_token() == "P5", path.string(), ": not a binary PGM (P5)");
+  // A header number: decimal digits only (no sign, no trailing characters), as the format says.
+  const auto next_number = [&](const char* what) -> long {
+    const std::string_view token = next_token();
+    long value = 0;
+    const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    ARTISAN_THROW_UNLESS(!token.empty() && ec == std::errc() && end == token.data() + token.size(),
+                         source, ": malformed PGM header: ", what, " '", token,
+                         "' is not a number");
+    return value;
+  };
+  ARTISAN_THROW_UNLESS(next_token() == "P5", source, ": not a binary PGM (P5)");
+  const long width = next_number("width");
+  const long height = next_number("height");
+  const long maxval = next_number("maxval");
+  constexpr long kMaxSide = std::numeric_limits<int>::max();
+  ARTISAN_THROW_UNLESS(width > 0 && height > 0 && width <= kMaxSide && height <= kMaxSide &&
+                           maxval > 0 && maxval <= 65535,
+                       source, ": malformed PGM header: ", width, "x", height, " maxval ", maxval);
   Pgm16 pgm;
-  long maxval = 0;
-  try {
-    pgm.width = std::stoi(next_token());
-    pgm.height = std::stoi(next_token());
-    maxval = std::stol(next_token());
-  } catch (const std::exception&) {
-    ARTISAN_THROW(path.string(), ": malformed PGM header");
-  }
-  ARTISAN_THROW_UNLESS(pgm.width > 0 && pgm.height > 0 && maxval > 0 && maxval <= 65535,
-                       path.string(), ": malformed PGM header: ", pgm.width, "x", pgm.height,
-                       " maxval ", maxval);
+  pgm.width = static_cast<int>(width);
+  pgm.height = static_cast<int>(height);
   ++pos;  // the single whitespace byte after maxval
-  const std::size_t n = static_cast<std::size_t>(pgm.width) * pgm.height;
+  // Checked against the bytes present before anything is allocated (a 10-byte header may
+  // claim 2^62 pixels).
+  const std::size_t n = static_cast<std::size_t>(pgm.width) * static_cast<std::size_t>(pgm.height);
   const std::size_t sample_bytes = maxval < 256 ? 1 : 2;
-  ARTISAN_THROW_UNLESS(pos <= bytes.size() && bytes.size() - pos >= n * sample_bytes, path.string(),
-                       ": truncated PGM data");
+  ARTISAN_THROW_UNLESS(pos <= bytes.size() && (bytes.size() - pos) / sample_bytes >= n, source,
+                       ": truncated PGM data: ", pgm.width, "x", pgm.height, " needs ",
+                       n * sample_bytes, " bytes");
   pgm.values.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto hi = static_cast<unsigned char>(bytes[pos + i * sample_bytes]);

@@ -1,7 +1,9 @@
 #include "artisan/twin/world_model.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -18,6 +20,20 @@ using modeling::QuadricPrimitive;
 using nlohmann::json;
 
 constexpr const char* kFormat = "artisan-world";
+
+/// A short description of a JSON value for error messages: scalars as text (strings cut at 80
+/// characters), containers by kind and size. Never json::dump() of a container: a hostile file
+/// can nest arrays 10^5 deep (dump recurses) or hold megabytes (the message must stay one line).
+std::string brief(const json& value) {
+  if (value.is_array()) return "an array of " + std::to_string(value.size());
+  if (value.is_object()) return "an object of " + std::to_string(value.size()) + " keys";
+  if (value.is_string()) {
+    const std::string& text = value.get_ref<const std::string&>();
+    if (text.size() > 80)
+      return json(text.substr(0, 80)).dump(-1, ' ', false, json::error_handler_t::replace) + "...";
+  }
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 json vec3(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -72,7 +88,7 @@ class Reader {
     return *it;
   }
   double number(const json& value, const std::string& where) const {
-    if (!value.is_number()) fail(where, "expected a number, got " + value.dump());
+    if (!value.is_number()) fail(where, "expected a number, got " + brief(value));
     const double x = value.get<double>();
     if (!std::isfinite(x)) fail(where, "value is not finite");
     return x;
@@ -85,7 +101,7 @@ class Reader {
   }
   Eigen::Vector3d vector3(const json& value, const std::string& where) const {
     if (!value.is_array() || value.size() != 3) {
-      fail(where, "expected [x, y, z], got " + value.dump());
+      fail(where, "expected [x, y, z], got " + brief(value));
     }
     return {number(value[0], where + "[0]"), number(value[1], where + "[1]"),
             number(value[2], where + "[2]")};
@@ -120,7 +136,7 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
   if (!id.is_string() || id.get<std::string>().empty()) r.fail(where + ".id", "expected a name");
   p.id = id.get<std::string>();
   const json& type = r.field(j, "type", where);
-  const std::string kind = type.is_string() ? type.get<std::string>() : type.dump();
+  const std::string kind = type.is_string() ? type.get<std::string>() : brief(type);
   if (kind == "cylinder") {
     r.onlyKeys(j,
                {"id", "type", "radius", "radius_quadric", "axis", "extent", "fit_rms", "points",
@@ -178,7 +194,7 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
     p.point_count = it->get<std::size_t>();
   }
   if (auto it = j.find("status"); it != j.end()) {
-    const std::string s = it->is_string() ? it->get<std::string>() : it->dump();
+    const std::string s = it->is_string() ? it->get<std::string>() : brief(*it);
     if (s == "candidate") {
       wp.status = Status::kCandidate;
     } else if (s == "accepted") {
@@ -202,7 +218,11 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
       }
     }
     if (auto region = it->find("region"); region != it->end() && region->is_number_integer()) {
-      p.region = region->get<int>();
+      const auto value = region->get<std::int64_t>();
+      if (value < -1 || value > std::numeric_limits<int>::max()) {
+        r.fail(where + ".source.region", "region label out of range: " + brief(*region));
+      }
+      p.region = static_cast<int>(value);
     }
   }
   return wp;
@@ -240,19 +260,27 @@ WorldModel worldFromJsonString(const std::string& text, const std::string& file)
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     ARTISAN_THROW(file, ": not valid JSON (byte ", e.byte, ")");
+  } catch (const json::exception& e) {
+    // e.g. out_of_range 406: a number like 1e999 that does not fit a double.
+    ARTISAN_THROW(file, ": not valid JSON: ", e.what());
   }
   if (!j.is_object()) r.fail("top level", "expected a JSON object");
   const json& format = r.field(j, "format", "top level");
-  if (format != kFormat) r.fail("format", "expected \"artisan-world\", got " + format.dump());
+  if (format != kFormat) r.fail("format", "expected \"artisan-world\", got " + brief(format));
   const json& version = r.field(j, "version", "top level");
   if (!version.is_number_integer()) r.fail("version", "expected an integer");
-  if (version.get<int>() > WorldModel::kFormatVersion) {
-    r.fail("version", "version " + version.dump() + " is newer than this artisan reads (" +
+  // Compared as 64-bit values: get<int>() would wrap 4294967297 to 1 and accept it.
+  const bool newer =
+      version.is_number_unsigned()
+          ? version.get<std::uint64_t>() > static_cast<std::uint64_t>(WorldModel::kFormatVersion)
+          : version.get<std::int64_t>() > WorldModel::kFormatVersion;
+  if (newer) {
+    r.fail("version", "version " + brief(version) + " is newer than this artisan reads (" +
                           std::to_string(WorldModel::kFormatVersion) + ")");
   }
-  if (version.get<int>() < 1) r.fail("version", "unknown version " + version.dump());
+  if (version.get<std::int64_t>() < 1) r.fail("version", "unknown version " + brief(version));
   if (auto it = j.find("units"); it != j.end() && *it != "m") {
-    r.fail("units", "expected \"m\", got " + it->dump());
+    r.fail("units", "expected \"m\", got " + brief(*it));
   }
   r.onlyKeys(j, {"format", "version", "units", "primitives"}, "top level");
   const json& primitives = r.field(j, "primitives", "top level");

@@ -20,6 +20,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 #include "artisan/common/organized_scan.h"
 
@@ -38,6 +40,11 @@ struct PcdReadLimits {
 
 /// Reads an organized (or HEIGHT 1 unorganized) PCD scan. scan.source = path.
 OrganizedScan readPcd(const std::filesystem::path& path, const PcdReadLimits& limits = {});
+
+/// The same reader over file content already in memory (for streams, archives and fuzzing):
+/// same rules, same messages, with `source` in place of the file name; scan.source = source.
+OrganizedScan readPcdFromMemory(std::string_view bytes, const std::string& source,
+                                const PcdReadLimits& limits = {});
 
 /// Writes `scan` (FIELDS x y z intensity float32, VIEWPOINT from scan.X_FS) atomically.
 /// Throws artisan::Error if the scan's arrays do not match width*height or the file cannot be

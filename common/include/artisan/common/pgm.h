@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 namespace artisan {
@@ -24,5 +26,8 @@ struct Pgm16 {
 /// Reads an 8- or 16-bit binary PGM (P5) into 16-bit values. Throws artisan::Error naming the
 /// file on a malformed or truncated file.
 Pgm16 readPgm(const std::filesystem::path& path);
+
+/// The same reader over file content in memory; `source` names it in messages.
+Pgm16 readPgmFromMemory(std::string_view bytes, const std::string& source);
 
 }  // namespace artisan

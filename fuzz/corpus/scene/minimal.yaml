@@ -1,0 +1,2 @@
+format: artisan-scene
+version: 1

@@ -1,0 +1,48 @@
+// Fuzzes the world model reader (artisan::twin::worldFromJsonString, behind loadWorld and
+// `artisan export/plan/render/eval`): any text either gives a world whose numbers are finite
+// and which survives a write/read round trip, or throws artisan::Error. A nlohmann::json
+// exception or any other escaping exception is a bug.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "artisan/twin/world_model.h"
+
+namespace {
+
+void checkPrimitive(const artisan::modeling::Primitive& p) {
+  using artisan::modeling::CylinderPrimitive;
+  using artisan::modeling::PlanePrimitive;
+  ARTISAN_DEMAND(!p.id.empty());
+  ARTISAN_DEMAND(std::isfinite(p.fit_rms_m) && p.fit_rms_m >= 0);
+  if (const auto* cyl = std::get_if<CylinderPrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(std::isfinite(cyl->radius_m) && cyl->radius_m > 0);
+    ARTISAN_DEMAND(cyl->axis_point_F.allFinite());
+    ARTISAN_DEMAND(std::abs(cyl->axis_direction_F.norm() - 1.0) < 1e-9);
+    ARTISAN_DEMAND(cyl->extent_min_m <= cyl->extent_max_m);
+  } else if (const auto* plane = std::get_if<PlanePrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(std::abs(plane->normal_F.norm() - 1.0) < 1e-9);
+    ARTISAN_DEMAND(std::isfinite(plane->offset_m));
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  artisan::twin::WorldModel world;
+  try {
+    world = artisan::twin::worldFromJsonString(text, "fuzz.json");
+  } catch (const artisan::Error&) {
+    return 0;  // bad input, reported as it should be
+  }
+  for (const auto& wp : world.primitives) checkPrimitive(wp.primitive);
+  // What was accepted is written back and must read back (saveWorld then loadWorld).
+  const std::string again = artisan::twin::worldToJsonString(world);
+  const artisan::twin::WorldModel reread = artisan::twin::worldFromJsonString(again, "again.json");
+  ARTISAN_DEMAND(reread.primitives.size() == world.primitives.size());
+  return 0;
+}
