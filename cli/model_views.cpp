@@ -1,0 +1,76 @@
+#include "model_views.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <set>
+
+#include "artisan/common/error.h"
+#include "artisan/common/pcd_io.h"
+
+namespace artisan::cli {
+
+std::vector<std::vector<std::size_t>> groupByViewpoint(const std::vector<OrganizedScan>& scans,
+                                                       double max_position_m,
+                                                       double max_angle_rad) {
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < scans.size(); ++i) {
+    bool placed = false;
+    for (auto& g : groups) {
+      const Eigen::Isometry3d& a = scans[g.front()].X_FS;
+      const Eigen::Isometry3d& b = scans[i].X_FS;
+      const double dp = (a.translation() - b.translation()).norm();
+      const double da = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+      if (dp <= max_position_m && da <= max_angle_rad) {
+        g.push_back(i);
+        placed = true;
+        break;
+      }
+    }
+    if (!placed) groups.push_back({i});
+  }
+  return groups;
+}
+
+twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
+                                      const modeling::ReconstructionParams& params,
+                                      const modeling::FusionParams& fusion,
+                                      MultiViewSummary* summary) {
+  ARTISAN_THROW_UNLESS(!pcd_paths.empty(), "reconstructMultiView: no scans");
+  std::vector<OrganizedScan> scans;
+  scans.reserve(pcd_paths.size());
+  for (const std::string& path : pcd_paths) scans.push_back(readPcd(path));
+  const auto groups = groupByViewpoint(scans, params.averaging.max_pose_difference_m);
+  std::vector<modeling::ViewModel> views;
+  std::vector<std::vector<std::string>> view_files;
+  for (const auto& g : groups) {
+    std::vector<OrganizedScan> frames;
+    std::vector<std::string> files;
+    for (std::size_t i : g) {
+      frames.push_back(scans[i]);
+      files.push_back(pcd_paths[i]);
+    }
+    views.push_back(modeling::reconstructView(frames, params, files.front()));
+    view_files.push_back(std::move(files));
+  }
+  const modeling::FusionResult fused = modeling::fuseViews(views, fusion);
+  twin::WorldModel world;
+  for (const modeling::FusedPrimitive& f : fused.primitives) {
+    twin::WorldPrimitive wp;
+    wp.primitive = f.primitive;
+    wp.status = twin::Status::kCandidate;
+    std::set<int> seen;
+    for (const auto& [view, index] : f.members) {
+      if (!seen.insert(view).second) continue;
+      const auto& files = view_files[static_cast<std::size_t>(view)];
+      wp.source_scans.insert(wp.source_scans.end(), files.begin(), files.end());
+    }
+    world.primitives.push_back(std::move(wp));
+  }
+  if (summary != nullptr) {
+    summary->views = views.size();
+    summary->notes = fused.notes;
+  }
+  return world;
+}
+
+}  // namespace artisan::cli

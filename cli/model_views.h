@@ -1,0 +1,36 @@
+#pragma once
+/// @file
+/// `artisan model a.pcd b.pcd ...` with scans from several poses: frames are grouped by their
+/// VIEWPOINT (same pose = one sequence to average), each group is reconstructed, and the views
+/// are fused (modeling/fusion.h) into one world model.
+#include <string>
+#include <vector>
+
+#include "artisan/modeling/fusion.h"
+#include "artisan/modeling/reconstruct.h"
+#include "artisan/twin/world_model.h"
+
+namespace artisan::cli {
+
+/// Indices of `scans` grouped by pose: a scan joins the first group whose first scan's sensor
+/// origin is within max_position_m and whose orientation is within max_angle_rad; groups in
+/// order of first appearance.
+std::vector<std::vector<std::size_t>> groupByViewpoint(const std::vector<OrganizedScan>& scans,
+                                                       double max_position_m = 1e-4,
+                                                       double max_angle_rad = 1e-3);
+
+struct MultiViewSummary {
+  std::size_t views = 0;
+  std::vector<std::string> notes;  ///< fusion notes
+};
+
+/// Reads the PCDs, groups them by viewpoint, reconstructs each group with `params`, fuses with
+/// `fusion` and returns the world model (source_scans of each primitive: the files of the views
+/// it came from). One pose: the views' primitives refit on their own points (the same as a
+/// single reconstruction, with along-ray covariances). Throws artisan::Error on unreadable files.
+twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
+                                      const modeling::ReconstructionParams& params,
+                                      const modeling::FusionParams& fusion = {},
+                                      MultiViewSummary* summary = nullptr);
+
+}  // namespace artisan::cli

@@ -1,0 +1,91 @@
+#pragma once
+/// @file
+/// Multi-view fusion: the primitives reconstructed from several sensor poses of one scene (each a
+/// frame sequence averaged and modelled by reconstruct()) merged into one set, each merged object
+/// refit on the points of every view that saw it. "Sensor-based interior modeling" (the paper in
+/// ../shared/seeds) names multiple views as future work: one view sees at most half a pipe and
+/// loses what its neighbours occlude.
+///
+/// Association (union-find over all primitive pairs, also within one view, so a pipe split by
+/// an occluder is joined):
+/// - cylinders: axes within max_axis_angle_rad, each segment's middle within
+///   max(max_axis_distance_m, max_axis_distance_radius_fraction * radius) of the other's axis
+///   line, radii within max_radius_difference_m, and the axial segments overlapping or apart by
+///   at most max_extent_gap_m;
+/// - planes: normals within max_normal_angle_rad (either orientation), offsets within
+///   max_plane_offset_m, and outlines whose bounding rectangles in the plane overlap (grown by
+///   plane_overlap_margin_m).
+/// Merged cylinders are refit by fitCylinderAlongRays on all their points, each with its own
+/// view's sensor origin and sigma (the multi-origin along-ray ML fit), started from the member
+/// with the most points; extents are recomputed from all points (the union). Merged planes are
+/// a least-squares plane through all points (range noise is unbiased for a plane) with the
+/// convex outline of all points. Quadric patches are passed through. A failed refit keeps the
+/// best-supported member (noted in `notes`).
+///
+/// All views must share the frame F (scan files of a site are all in the site's frame; the
+/// simulator's in the world). Pose refinement is not done: poses are taken as known.
+
+#include <Eigen/Geometry>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "artisan/common/organized_scan.h"
+#include "artisan/modeling/primitive.h"
+#include "artisan/modeling/range_image.h"
+#include "artisan/modeling/reconstruct.h"
+#include "artisan/modeling/uncertainty.h"
+
+namespace artisan::modeling {
+
+/// One view: its primitives (frame F) and, per primitive, its supporting points.
+struct ViewModel {
+  std::string name;  ///< for messages and provenance (e.g. the first scan file)
+  Eigen::Isometry3d X_FS = Eigen::Isometry3d::Identity();  ///< the view's sensor pose in F
+  std::vector<Primitive> primitives;
+  std::vector<std::vector<RayPoint>> support;  ///< same size as primitives
+  double sigma_m = 0.0;                        ///< range noise of the averaged image
+};
+
+/// The view of one reconstruction: supporting points of primitive k are the pixels of
+/// result.quadric_labels equal to primitives[k].region, taken from `averaged` (the temporally
+/// averaged, unsmoothed image of the same ROI, as the extraction refines cylinders on), with
+/// origin averaged.p_FS and sigma result.sigma_m. Throws artisan::Error when `averaged` does not
+/// match the result's ROI.
+ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
+                        const Eigen::Isometry3d& X_FS, std::string name);
+
+/// reconstruct() on frames of one pose, then makeViewModel (re-averaging the frames).
+ViewModel reconstructView(const std::vector<OrganizedScan>& frames_same_pose,
+                          const ReconstructionParams& params, std::string name);
+
+struct FusionParams {
+  double max_axis_angle_rad = 10.0 * std::numbers::pi / 180.0;   ///< (0, pi/2]
+  double max_axis_distance_m = 0.04;                             ///< > 0
+  double max_axis_distance_radius_fraction = 0.5;                ///< >= 0
+  double max_radius_difference_m = 0.03;                         ///< > 0
+  double max_extent_gap_m = 0.3;                                 ///< >= 0
+  double max_normal_angle_rad = 5.0 * std::numbers::pi / 180.0;  ///< (0, pi/2]
+  double max_plane_offset_m = 0.05;                              ///< > 0
+  double plane_overlap_margin_m = 0.1;                           ///< >= 0
+  AlongRayFitParams fit;
+};
+
+struct FusedPrimitive {
+  Primitive primitive;
+  /// The merged originals: (view index, primitive index in that view).
+  std::vector<std::pair<int, int>> members;
+  std::vector<RayPoint> points;  ///< all supporting points
+};
+
+struct FusionResult {
+  std::vector<FusedPrimitive> primitives;
+  std::vector<std::string> notes;  ///< e.g. refits that failed
+};
+
+/// Associates, merges and refits (see the file comment). Throws artisan::Error on
+/// out-of-range params or a view whose support does not match its primitives.
+FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& params = {});
+
+}  // namespace artisan::modeling

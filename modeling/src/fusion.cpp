@@ -1,0 +1,282 @@
+#include "artisan/modeling/fusion.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <variant>
+
+#include "artisan/common/error.h"
+
+namespace artisan::modeling {
+namespace {
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
+    std::iota(parent.begin(), parent.end(), 0);
+  }
+  int find(int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void join(int a, int b) { parent[find(a)] = find(b); }
+};
+
+struct Ref {
+  int view;
+  int index;
+  const Primitive* primitive;
+  const std::vector<RayPoint>* support;
+};
+
+double distanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
+                      const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d d = p - point;
+  return (d - d.dot(dir) * dir).norm();
+}
+
+bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b, const FusionParams& p) {
+  const double cos_angle = std::abs(a.axis_direction_F.dot(b.axis_direction_F));
+  if (cos_angle < std::cos(p.max_axis_angle_rad)) return false;
+  if (std::abs(a.radius_m - b.radius_m) > p.max_radius_difference_m) return false;
+  const double gate = std::max(p.max_axis_distance_m, p.max_axis_distance_radius_fraction *
+                                                          std::max(a.radius_m, b.radius_m));
+  // Middles of the segments against the other's axis line.
+  const Eigen::Vector3d mid_a =
+      a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * a.axis_direction_F;
+  const Eigen::Vector3d mid_b =
+      b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * b.axis_direction_F;
+  if (distanceToLine(mid_a, b.axis_point_F, b.axis_direction_F) > gate) return false;
+  if (distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) > gate) return false;
+  // Axial overlap, both on a's axis.
+  const double b0 = (b.axis_point_F - a.axis_point_F).dot(a.axis_direction_F);
+  const double sign = a.axis_direction_F.dot(b.axis_direction_F) >= 0 ? 1.0 : -1.0;
+  const double lo_b = b0 + sign * std::min(sign * b.extent_min_m, sign * b.extent_max_m);
+  const double hi_b = b0 + sign * std::max(sign * b.extent_min_m, sign * b.extent_max_m);
+  const double gap =
+      std::max(std::min(lo_b, hi_b) - a.extent_max_m, a.extent_min_m - std::max(lo_b, hi_b));
+  return gap <= p.max_extent_gap_m;
+}
+
+/// Orthonormal in-plane basis of a plane with unit normal n.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> planeBasis(const Eigen::Vector3d& n) {
+  const Eigen::Vector3d t =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d u = n.cross(t).normalized();
+  return {u, n.cross(u)};
+}
+
+bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionParams& p) {
+  const double dot = a.normal_F.dot(b.normal_F);
+  if (std::abs(dot) < std::cos(p.max_normal_angle_rad)) return false;
+  const double offset_b = dot >= 0 ? b.offset_m : -b.offset_m;
+  if (std::abs(a.offset_m - offset_b) > p.max_plane_offset_m) return false;
+  if (a.boundary_F.empty() || b.boundary_F.empty()) return false;
+  const auto [u, v] = planeBasis(a.normal_F);
+  const auto box = [&](const std::vector<Eigen::Vector3d>& pts) {
+    Eigen::AlignedBox2d bx;
+    for (const auto& q : pts) bx.extend(Eigen::Vector2d(q.dot(u), q.dot(v)));
+    return bx;
+  };
+  Eigen::AlignedBox2d ba = box(a.boundary_F);
+  const Eigen::AlignedBox2d bb = box(b.boundary_F);
+  ba.min().array() -= p.plane_overlap_margin_m;
+  ba.max().array() += p.plane_overlap_margin_m;
+  return ba.intersects(bb);
+}
+
+std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> hull(2 * p.size());
+  std::size_t k = 0;
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  for (const auto& q : p) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q) <= 0) --k;
+    hull[k++] = q;
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
+    hull[k++] = p[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+/// Least-squares plane through `points`, normal on the side of `reference_normal`.
+bool refitPlane(const std::vector<RayPoint>& points, const Eigen::Vector3d& reference_normal,
+                PlanePrimitive& out, double& rms) {
+  if (points.size() < 3) return false;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p.p_FP;
+  c /= static_cast<double>(points.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) cov.noalias() += (p.p_FP - c) * (p.p_FP - c).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d n = eig.eigenvectors().col(0).normalized();
+  if (n.dot(reference_normal) < 0) n = -n;
+  if (!n.allFinite()) return false;
+  out.normal_F = n;
+  out.offset_m = n.dot(c);
+  rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)) / static_cast<double>(points.size()));
+  const auto [u, v] = planeBasis(n);
+  std::vector<Eigen::Vector2d> q;
+  q.reserve(points.size());
+  for (const auto& p : points) q.emplace_back(p.p_FP.dot(u), p.p_FP.dot(v));
+  out.boundary_F.clear();
+  for (const auto& h : convexHull(std::move(q))) {
+    out.boundary_F.push_back(out.offset_m * n + h.x() * u + h.y() * v);
+  }
+  return true;
+}
+
+}  // namespace
+
+ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
+                        const Eigen::Isometry3d& X_FS, std::string name) {
+  ARTISAN_THROW_UNLESS(averaged.width == result.roi.cols && averaged.height == result.roi.rows,
+                       "makeViewModel: averaged image ", averaged.width, "x", averaged.height,
+                       " does not match the ROI ", result.roi.cols, "x", result.roi.rows);
+  ARTISAN_THROW_UNLESS(result.quadric_labels.size() == averaged.size(),
+                       "makeViewModel: ", result.quadric_labels.size(), " labels for ",
+                       averaged.size(), " pixels");
+  ViewModel view;
+  view.name = std::move(name);
+  view.X_FS = X_FS;
+  view.primitives = result.primitives;
+  view.sigma_m = result.sigma_m > 0 ? result.sigma_m : 0.01;
+  view.support.resize(result.primitives.size());
+  // Region label -> primitive index.
+  int max_label = -1;
+  for (const Primitive& p : result.primitives) max_label = std::max(max_label, p.region);
+  std::vector<int> of_label(static_cast<std::size_t>(max_label + 1), -1);
+  for (std::size_t k = 0; k < result.primitives.size(); ++k) {
+    if (result.primitives[k].region >= 0)
+      of_label[result.primitives[k].region] = static_cast<int>(k);
+  }
+  for (std::size_t i = 0; i < averaged.size(); ++i) {
+    const int label = result.quadric_labels[i];
+    if (label < 0 || label > max_label || of_label[label] < 0) continue;
+    const float r = averaged.range_m[i];
+    const Eigen::Vector3f& u = averaged.ray_F[i];
+    if (!std::isfinite(r) || !u.allFinite()) continue;
+    view.support[of_label[label]].push_back(
+        {averaged.p_FS + static_cast<double>(r) * u.cast<double>(), averaged.p_FS, view.sigma_m});
+  }
+  return view;
+}
+
+ViewModel reconstructView(const std::vector<OrganizedScan>& frames,
+                          const ReconstructionParams& params, std::string name) {
+  const ModelResult result = reconstruct(frames, params);
+  const RangeImage averaged = averageFrames(frames, result.roi, params.averaging);
+  return makeViewModel(result, averaged, frames.front().X_FS, std::move(name));
+}
+
+FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& params) {
+  ARTISAN_THROW_UNLESS(params.max_axis_angle_rad > 0 && params.max_axis_angle_rad <= M_PI / 2,
+                       "max_axis_angle_rad must be in (0, pi/2], got ", params.max_axis_angle_rad);
+  ARTISAN_THROW_UNLESS(params.max_normal_angle_rad > 0 && params.max_normal_angle_rad <= M_PI / 2,
+                       "max_normal_angle_rad must be in (0, pi/2], got ",
+                       params.max_normal_angle_rad);
+  ARTISAN_THROW_UNLESS(params.max_axis_distance_m > 0, "max_axis_distance_m must be > 0, got ",
+                       params.max_axis_distance_m);
+  ARTISAN_THROW_UNLESS(params.max_radius_difference_m > 0,
+                       "max_radius_difference_m must be > 0, got ", params.max_radius_difference_m);
+  ARTISAN_THROW_UNLESS(params.max_plane_offset_m > 0, "max_plane_offset_m must be > 0, got ",
+                       params.max_plane_offset_m);
+  ARTISAN_THROW_UNLESS(params.max_extent_gap_m >= 0 && params.plane_overlap_margin_m >= 0 &&
+                           params.max_axis_distance_radius_fraction >= 0,
+                       "fusion gaps and margins must be >= 0");
+  std::vector<Ref> refs;
+  for (std::size_t v = 0; v < views.size(); ++v) {
+    ARTISAN_THROW_UNLESS(views[v].support.size() == views[v].primitives.size(), "view ",
+                         views[v].name, ": ", views[v].support.size(), " supports for ",
+                         views[v].primitives.size(), " primitives");
+    for (std::size_t k = 0; k < views[v].primitives.size(); ++k) {
+      refs.push_back({static_cast<int>(v), static_cast<int>(k), &views[v].primitives[k],
+                      &views[v].support[k]});
+    }
+  }
+  const int n = static_cast<int>(refs.size());
+  UnionFind uf(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const auto& si = refs[i].primitive->shape;
+      const auto& sj = refs[j].primitive->shape;
+      const auto* ci = std::get_if<CylinderPrimitive>(&si);
+      const auto* cj = std::get_if<CylinderPrimitive>(&sj);
+      const auto* pi = std::get_if<PlanePrimitive>(&si);
+      const auto* pj = std::get_if<PlanePrimitive>(&sj);
+      if ((ci != nullptr && cj != nullptr && sameCylinder(*ci, *cj, params)) ||
+          (pi != nullptr && pj != nullptr && samePlane(*pi, *pj, params))) {
+        uf.join(i, j);
+      }
+    }
+  }
+  std::vector<std::vector<int>> groups(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) groups[uf.find(i)].push_back(i);
+
+  FusionResult out;
+  int next_cyl = 1;
+  int next_plane = 1;
+  int next_quad = 1;
+  for (const std::vector<int>& g : groups) {
+    if (g.empty()) continue;
+    FusedPrimitive fused;
+    int best = g.front();
+    for (int i : g) {
+      fused.members.emplace_back(refs[i].view, refs[i].index);
+      fused.points.insert(fused.points.end(), refs[i].support->begin(), refs[i].support->end());
+      if (refs[i].primitive->point_count > refs[best].primitive->point_count) best = i;
+    }
+    fused.primitive = *refs[best].primitive;
+    fused.primitive.region = -1;
+    const bool merged = g.size() > 1;
+    if (const auto* cyl = std::get_if<CylinderPrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "cyl-" + std::to_string(next_cyl++);
+      // Refit single members too: a view's primitive refit on its own points with the
+      // along-ray model gets the same covariance treatment as a merged one.
+      const AlongRayCylinderFit fit = fitCylinderAlongRays(fused.points, *cyl, params.fit);
+      if (fit.ok && fit.cylinder.radius_m > 0) {
+        CylinderPrimitive c = fit.cylinder;
+        c.radius_quadric_m = cyl->radius_quadric_m;
+        fused.primitive.shape = c;
+        fused.primitive.fit_rms_m = fit.rms_m;
+        fused.primitive.point_count = fit.point_count;
+        fused.primitive.sigma_radius_m = fit.sigma_radius_m;
+        fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
+        fused.primitive.sigma_position_m = fit.sigma_position_m;
+      } else {
+        out.notes.push_back(fused.primitive.id + ": along-ray refit failed (" + fit.reason +
+                            "); kept the best-supported member");
+      }
+    } else if (const auto* pl = std::get_if<PlanePrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "pl-" + std::to_string(next_plane++);
+      if (merged) {
+        PlanePrimitive p = *pl;
+        double rms = 0;
+        if (refitPlane(fused.points, pl->normal_F, p, rms)) {
+          fused.primitive.shape = p;
+          fused.primitive.fit_rms_m = rms;
+          fused.primitive.point_count = fused.points.size();
+        } else {
+          out.notes.push_back(fused.primitive.id + ": plane refit failed; kept a member");
+        }
+      }
+    } else {
+      fused.primitive.id = "quad-" + std::to_string(next_quad++);
+    }
+    out.primitives.push_back(std::move(fused));
+  }
+  return out;
+}
+
+}  // namespace artisan::modeling
