@@ -21,9 +21,11 @@ set_property(CACHE ARTISAN_SANITIZE PROPERTY STRINGS "" address thread)
 # Sanitizers apply to every target (a sanitized library linked into an unsanitized test would
 # miss most reports), so they are the one thing set globally. scripts/ci-sanitizers uses them.
 if(ARTISAN_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
-    -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # float-cast-overflow (e.g. a huge double from the command line cast to int) is part of
+  # clang's "undefined" group but not GCC's: named explicitly.
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+    -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 elseif(ARTISAN_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)

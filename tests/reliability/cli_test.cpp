@@ -1,0 +1,132 @@
+// Hostile input through the `artisan` binary, where the command line is the interface: a
+// one-line "artisan: error: FILE: problem", exit code 1, and no output file (not even a
+// temporary one); an unreachable goal is exit code 2.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "artisan/common/pcd_io.h"
+#include "artisan/twin/world_model.h"
+#include "hostile.h"
+
+namespace artisan::reliability {
+namespace {
+
+/// Exit 1, one line on stderr starting "artisan: error: " and containing `message`.
+void expectBadInput(const CliResult& r, const std::string& message) {
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.rfind("artisan: error: ", 0), 0u) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find(message), std::string::npos) << r.stderr_text;
+  const auto newline = r.stderr_text.find('\n');
+  EXPECT_TRUE(newline == std::string::npos || newline + 1 == r.stderr_text.size()) << r.stderr_text;
+}
+
+TEST(HostileCli, ModelRefusesBadScansAndWritesNothing) {
+  const fs::path dir = scratchDir("cli_model");
+  const fs::path truncated = dir / "truncated.pcd";
+  writeBytes(truncated, pcdHeader("4", "4", "binary") + std::string(20, '\0'));
+  const fs::path absurd = dir / "absurd.pcd";
+  writeBytes(absurd, pcdHeader("1000000", "1000000", "binary"));
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  struct Case {
+    const char* description;
+    std::string args;
+    std::string message;
+  };
+  const Case cases[] = {
+      {"truncated scan", truncated.string(), truncated.string() + ": truncated data"},
+      {"10^12-point header", absurd.string(), absurd.string() + ": absurd size"},
+      {"missing scan", (dir / "nope.pcd").string(), "nope.pcd"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.description);
+    expectBadInput(runCli("model " + c.args + " -o " + (out / "world.json").string(), dir),
+                   c.message);
+    EXPECT_TRUE(listFiles(out).empty());
+  }
+}
+
+TEST(HostileCli, ModelRoiOutsideTheImageIsAClearError) {
+  const fs::path dir = scratchDir("cli_roi");
+  writePcd(dir / "wall.pcd", wallScan(32, 0.01, 7));
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  for (const std::string& roi :
+       {"0,0,33,32", "40,40,50,50", "-1,0,10,10", "5,5,5,9", "a,b,c,d", "0,0,10"}) {
+    SCOPED_TRACE(roi);
+    const CliResult r = runCli("model " + (dir / "wall.pcd").string() + " --roi " + roi + " -o " +
+                                   (out / "w.json").string(),
+                               dir);
+    EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+    EXPECT_TRUE(r.stderr_text.find("--roi") != std::string::npos ||
+                r.stderr_text.find("region of interest") != std::string::npos)
+        << r.stderr_text;
+    EXPECT_TRUE(listFiles(out).empty());
+  }
+}
+
+// BUG (cli/cmd_model.cpp, not this module's to fix): --roi values are checked to be integers
+// but not to fit an int before static_cast<int>, which is undefined behaviour; on x86 1e10
+// becomes INT_MIN, a negative row_end means "to the bottom", and the model runs on the whole
+// image with exit 0. Enable once the CLI range-checks --roi.
+TEST(HostileCli, DISABLED_ModelRoiPastIntIsAnError) {
+  const fs::path dir = scratchDir("cli_roi_big");
+  writePcd(dir / "wall.pcd", wallScan(32, 0.01, 7));
+  const CliResult r = runCli(
+      "model " + (dir / "wall.pcd").string() + " --roi 0,0,1e10,32 -o " + (dir / "w.json").string(),
+      dir);
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "w.json"));
+}
+
+TEST(HostileCli, ModelOfAnAllDropoutScanWritesAnEmptyWorld) {
+  const fs::path dir = scratchDir("cli_dropout");
+  writePcd(dir / "dark.pcd", OrganizedScan::empty(32, 32));
+  const CliResult r =
+      runCli("model " + (dir / "dark.pcd").string() + " -o " + (dir / "w.json").string(), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_TRUE(twin::loadWorld(dir / "w.json").primitives.empty());
+}
+
+TEST(HostileCli, UnwritableOutputIsAnErrorAndLeavesNoTemporary) {
+  const fs::path dir = scratchDir("cli_unwritable");
+  writePcd(dir / "wall.pcd", wallScan(32, 0.01, 8));
+  const fs::path missing = dir / "no-such-dir" / "w.json";
+  expectBadInput(runCli("model " + (dir / "wall.pcd").string() + " -o " + missing.string(), dir),
+                 missing.string());
+  // The output path is an existing directory: rename fails, the temporary is removed.
+  fs::create_directories(dir / "taken");
+  expectBadInput(
+      runCli("model " + (dir / "wall.pcd").string() + " -o " + (dir / "taken").string(), dir),
+      (dir / "taken").string());
+  const auto files = listFiles(dir);
+  EXPECT_EQ(files, std::vector<std::string>{"wall.pcd"});
+}
+
+TEST(HostileCli, WorldFromANewerVersionIsRefused) {
+  const fs::path dir = scratchDir("cli_newer");
+  writeBytes(dir / "w.json", R"({"format":"artisan-world","version":7,"primitives":[]})");
+  expectBadInput(
+      runCli("export " + (dir / "w.json").string() + " --urdf " + (dir / "w.urdf").string(), dir),
+      "newer than this artisan reads");
+  EXPECT_FALSE(fs::exists(dir / "w.urdf"));
+}
+
+TEST(HostileCli, UnreachableGoalIsExitTwoWithAReasonAndNoPathFile) {
+  const fs::path dir = scratchDir("cli_unreachable");
+  writeBytes(dir / "w.json",
+             R"({"format":"artisan-world","version":1,"primitives":[{"id":"wall-1",)"
+             R"("type":"plane","normal":[0,1,0],"offset":0,"status":"accepted",)"
+             R"("boundary":[[0.1,0,-1],[3,0,-1],[3,0,1],[0.1,0,1]]}]})");
+  const std::string args = "plan " + (dir / "w.json").string() + " --robot " +
+                           std::string(ARTISAN_SOURCE_DIR) +
+                           "/robots/planar3.urdf --start=-1,0,0 --goal 1,0,0 --timeout 0.5 -o " +
+                           (dir / "path.json").string();
+  const CliResult r = runCli(args, dir);
+  EXPECT_EQ(r.exit_code, 2) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "path.json"));
+}
+
+}  // namespace
+}  // namespace artisan::reliability

@@ -1,0 +1,113 @@
+#pragma once
+/// Helpers for the hostile-input tests: scratch directories, files from bytes, simple synthetic
+/// scans, and running the `artisan` binary. Independent of sensorsim/ and of the other modules'
+/// test helpers on purpose.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "artisan/common/organized_scan.h"
+
+namespace artisan::reliability {
+
+namespace fs = std::filesystem;
+
+/// A fresh, empty directory for one test (removed first if a previous run left it).
+inline fs::path scratchDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("artisan_reliability_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+inline void writeBytes(const fs::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  ASSERT_TRUE(out.good()) << path;
+}
+
+inline std::string readBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Every file in `dir`, recursively (to prove no temporary or partial file was left).
+inline std::vector<std::string> listFiles(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (!fs::exists(dir)) return names;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (entry.is_regular_file()) names.push_back(fs::relative(entry.path(), dir).string());
+  }
+  return names;
+}
+
+/// A PCD header for FIELDS x y z (float32) with the given size and DATA mode.
+inline std::string pcdHeader(const std::string& width, const std::string& height,
+                             const std::string& data, const std::string& points = "") {
+  std::string h =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " +
+      width + "\nHEIGHT " + height + "\nVIEWPOINT 0 0 0 1 0 0 0\n";
+  if (!points.empty()) h += "POINTS " + points + "\n";
+  return h + "DATA " + data + "\n";
+}
+
+/// A spherical-grid scan (the Perceptron's geometry, smaller): sensor at the origin looking
+/// along +x, `size` x `size` pixels over 40 x 40 degrees, every ray hitting the plane x = 5 m
+/// (a wall facing the sensor) with Gaussian range noise `sigma_m` from a locally seeded
+/// generator. Pixels for which `keep(row, col)` is false have no return.
+template <typename Keep>
+OrganizedScan wallScan(int size, double sigma_m, unsigned seed, Keep keep) {
+  OrganizedScan scan = OrganizedScan::empty(size, size);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma_m);
+  const double fov_rad = 40.0 * M_PI / 180.0;
+  for (int r = 0; r < size; ++r) {
+    for (int c = 0; c < size; ++c) {
+      const double elevation = fov_rad * (0.5 - (r + 0.5) / size);
+      const double azimuth = fov_rad * (0.5 - (c + 0.5) / size);
+      const Eigen::Vector3d d(std::cos(elevation) * std::cos(azimuth),
+                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+      const double range = 5.0 / d.x() + (sigma_m > 0 ? noise(rng) : 0.0);
+      if (!keep(r, c)) continue;
+      const std::size_t i = scan.index(r, c);
+      scan.p_FP[i] = (range * d).cast<float>();
+      scan.intensity[i] = 0.5f;
+    }
+  }
+  scan.source = "wallScan";
+  return scan;
+}
+
+inline OrganizedScan wallScan(int size, double sigma_m, unsigned seed) {
+  return wallScan(size, sigma_m, seed, [](int, int) { return true; });
+}
+
+#ifdef ARTISAN_CLI
+struct CliResult {
+  int exit_code = -1;
+  std::string stderr_text;
+};
+
+/// Runs `artisan ARGS`, capturing stderr (stdout is discarded).
+inline CliResult runCli(const std::string& args, const fs::path& scratch) {
+  const fs::path err = scratch / ".stderr.txt";
+  const std::string cmd =
+      std::string(ARTISAN_CLI) + " " + args + " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.stderr_text = readBytes(err);
+  fs::remove(err);
+  return result;
+}
+#endif
+
+}  // namespace artisan::reliability
