@@ -239,6 +239,14 @@ TEST(Render, DefaultCameraFramesTheWholeContentTightly) {
   }
   // Some corner touches the 95% margin framingCamera promises (not a far-away speck).
   EXPECT_NEAR(max_margin_fraction, 0.95, 1e-6);
+  // Centred: the corners' picture spans equally far left and right of the centre.
+  double x_min = W, x_max = 0;
+  for (int i = 0; i < 8; ++i) {
+    const auto px =
+        projectToPixel(camera, W, H, box_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+    x_min = std::min(x_min, px->x()), x_max = std::max(x_max, px->x());
+  }
+  EXPECT_NEAR(0.5 * (x_min + x_max), W / 2.0, 0.02 * W);
   // From above and in front (-y side of the target).
   EXPECT_GT(camera.p_W_eye.z(), box_W.center().z());
   EXPECT_LT(camera.p_W_eye.y(), box_W.center().y());

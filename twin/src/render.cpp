@@ -176,10 +176,14 @@ std::optional<Eigen::Vector2d> projectToPixel(const Camera& camera, int width_px
                          0.5 * height_px - f_px * p_C.y() / depth);
 }
 
-Camera framingCamera(const Eigen::AlignedBox3d& box_W, double aspect, double vertical_fov_rad,
-                     const ViewDirection& direction) {
-  ARTISAN_THROW_UNLESS(!box_W.isEmpty() && box_W.min().allFinite() && box_W.max().allFinite(),
-                       "framingCamera: empty or non-finite bounding box");
+Camera framingCamera(std::span<const Eigen::Vector3d> points_W, double aspect,
+                     double vertical_fov_rad, const ViewDirection& direction) {
+  Eigen::AlignedBox3d box_W;
+  for (const auto& p : points_W) {
+    ARTISAN_THROW_UNLESS(p.allFinite(), "framingCamera: non-finite point [", p.transpose(), "]");
+    box_W.extend(p);
+  }
+  ARTISAN_THROW_UNLESS(!box_W.isEmpty(), "framingCamera: no points to frame");
   ARTISAN_THROW_UNLESS(aspect > 0 && std::isfinite(aspect),
                        "framingCamera: aspect must be > 0, got ", aspect);
   ARTISAN_THROW_UNLESS(vertical_fov_rad > 0 && vertical_fov_rad < std::numbers::pi,
@@ -194,26 +198,64 @@ Camera framingCamera(const Eigen::AlignedBox3d& box_W, double aspect, double ver
   const Eigen::Vector3d to_eye(std::cos(direction.elevation_rad) * std::cos(direction.azimuth_rad),
                                std::cos(direction.elevation_rad) * std::sin(direction.azimuth_rad),
                                std::sin(direction.elevation_rad));
-  // Camera axes for this direction (as cameraPose builds them) to measure the corners in.
+  // Camera axes for this direction (as cameraPose builds them) to measure the points in.
   const Eigen::Vector3d z = to_eye;
   const Eigen::Vector3d x = (-z).cross(camera.up_W).normalized();
   const Eigen::Vector3d y = x.cross(-z);
-  constexpr double kMargin = 0.95;  // corners stay inside 95% of the half-width and half-height
+  constexpr double kMargin = 0.95;  // points stay inside 95% of the half-width and half-height
   const double tan_y = kMargin * std::tan(0.5 * vertical_fov_rad);
   const double tan_x = aspect * tan_y;
-  // A corner q (relative to the target) is seen at depth d - q.z from an eye at distance d; it
-  // fits when |q.x| <= tan_x (d - q.z) and |q.y| <= tan_y (d - q.z).
+  const double radius = 0.5 * box_W.diagonal().norm();
   double distance = 0.0;
-  double radius = 0.5 * box_W.diagonal().norm();
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d q =
-        box_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)) - camera.p_W_target;
-    const double qx = q.dot(x), qy = q.dot(y), qz = q.dot(z);
-    distance = std::max(distance, qz + std::max(std::abs(qx) / tan_x, std::abs(qy) / tan_y));
+  // A point q (relative to the target) is seen at depth d - q.z from an eye at distance d; it
+  // fits when |q.x| <= tan_x (d - q.z) and |q.y| <= tan_y (d - q.z). Fit the distance, centre
+  // the points' picture by moving the target sideways, and fit again (the last step is a fit,
+  // so some point touches the margin).
+  constexpr int kCentringRounds = 2;
+  for (int round = 0; round <= kCentringRounds; ++round) {
+    distance = 0.0;
+    for (const auto& p : points_W) {
+      const Eigen::Vector3d q = p - camera.p_W_target;
+      const double qx = q.dot(x), qy = q.dot(y), qz = q.dot(z);
+      distance = std::max(distance, qz + std::max(std::abs(qx) / tan_x, std::abs(qy) / tan_y));
+    }
+    distance = std::max(distance, 1e-3 + radius);  // the eye stays outside the points' box
+    if (round == kCentringRounds) break;
+    double u_min = std::numeric_limits<double>::infinity(), u_max = -u_min;
+    double v_min = u_min, v_max = -u_min;
+    for (const auto& p : points_W) {
+      const Eigen::Vector3d q = p - camera.p_W_target;
+      const double depth = distance - q.dot(z);
+      u_min = std::min(u_min, q.dot(x) / depth), u_max = std::max(u_max, q.dot(x) / depth);
+      v_min = std::min(v_min, q.dot(y) / depth), v_max = std::max(v_max, q.dot(y) / depth);
+    }
+    camera.p_W_target += distance * (0.5 * (u_min + u_max) * x + 0.5 * (v_min + v_max) * y);
   }
-  distance = std::max(distance, 1e-3 + radius);  // the eye stays outside the box
   camera.p_W_eye = camera.p_W_target + distance * to_eye;
   return camera;
+}
+
+Camera framingCamera(const Eigen::AlignedBox3d& box_W, double aspect, double vertical_fov_rad,
+                     const ViewDirection& direction) {
+  ARTISAN_THROW_UNLESS(!box_W.isEmpty() && box_W.min().allFinite() && box_W.max().allFinite(),
+                       "framingCamera: empty or non-finite bounding box");
+  std::vector<Eigen::Vector3d> corners;
+  for (int i = 0; i < 8; ++i) {
+    corners.push_back(box_W.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i)));
+  }
+  return framingCamera(corners, aspect, vertical_fov_rad, direction);
+}
+
+std::vector<Eigen::Vector3d> ViewContent::points_W() const {
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& mesh : meshes) {
+    for (const auto& t : mesh.soup.triangles) {
+      for (int k = 0; k < 3; ++k) points.push_back(mesh.soup.vertices_W[t[k]]);
+    }
+  }
+  for (const auto& line : polylines)
+    points.insert(points.end(), line.points_W.begin(), line.points_W.end());
+  return points;
 }
 
 Eigen::AlignedBox3d ViewContent::bounds_W() const {
@@ -406,7 +448,8 @@ RgbImage render(const ViewContent& view, const RenderParams& params) {
   } else {
     ARTISAN_THROW_UNLESS(!bounds.isEmpty(),
                          "render: nothing to draw and no camera given to frame an empty view");
-    camera = framingCamera(bounds, aspect, params.default_vertical_fov_rad, params.default_view);
+    camera = framingCamera(view.points_W(), aspect, params.default_vertical_fov_rad,
+                           params.default_view);
   }
   const Eigen::Isometry3d X_WC = cameraPose(camera);
   const Eigen::Isometry3d X_CW = X_WC.inverse();

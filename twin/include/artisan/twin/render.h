@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "artisan/scenes/scene.h"
@@ -55,9 +56,14 @@ struct ViewDirection {
   double elevation_rad = 28.0 * std::numbers::pi / 180.0;  ///< in (-pi/2, pi/2)
 };
 
-/// A camera aimed at the centre of `box_W` from `direction`, at the smallest distance that keeps
-/// all eight corners of the box inside the picture (with a 5% margin) for the given aspect
-/// (width / height) and vertical field of view. Throws on an empty box or a bad aspect or fov.
+/// A camera looking from `direction` at the points, at the smallest distance that keeps every
+/// point inside the picture with a 5% margin, for the given aspect (width / height) and vertical
+/// field of view; the target is moved sideways so the points' picture is centred. Throws on no
+/// points, a non-finite point, or a bad aspect, fov or elevation.
+Camera framingCamera(std::span<const Eigen::Vector3d> points_W, double aspect,
+                     double vertical_fov_rad = 45.0 * std::numbers::pi / 180.0,
+                     const ViewDirection& direction = {});
+/// The same for the eight corners of `box_W`.
 Camera framingCamera(const Eigen::AlignedBox3d& box_W, double aspect,
                      double vertical_fov_rad = 45.0 * std::numbers::pi / 180.0,
                      const ViewDirection& direction = {});
@@ -84,6 +90,8 @@ struct ViewContent {
   std::vector<Polyline> polylines;
   /// Bounding box of all vertices and polyline points (empty box when there are none).
   Eigen::AlignedBox3d bounds_W() const;
+  /// Every vertex used by a triangle and every polyline point (for framing).
+  std::vector<Eigen::Vector3d> points_W() const;
 };
 
 /// How the world model is drawn. Colours: planes blue, cylinders orange; candidates paler than
@@ -146,7 +154,7 @@ struct RgbImage {
 struct RenderParams {
   int width_px = 1024;  ///< in [1, 8192]
   int height_px = 768;  ///< in [1, 8192]
-  /// The camera; std::nullopt frames the content's bounds with framingCamera().
+  /// The camera; std::nullopt frames the content's points with framingCamera().
   std::optional<Camera> camera;
   /// Used by the default camera only.
   ViewDirection default_view;
