@@ -244,7 +244,24 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       fused.primitive.id = "cyl-" + std::to_string(next_cyl++);
       // Refit single members too: a view's primitive refit on its own points with the
       // along-ray model gets the same covariance treatment as a merged one.
-      const AlongRayCylinderFit fit = fitCylinderAlongRays(fused.points, *cyl, params.fit);
+      AlongRayCylinderFit fit = fitCylinderAlongRays(fused.points, *cyl, params.fit);
+      // Trimmed refits: points the fit does not explain (segmentation leaks at junctions,
+      // mixed pixels) are dropped, then the fit is repeated on the rest.
+      for (int round = 0; fit.ok && round < params.trim_rounds; ++round) {
+        const CylinderPrimitive& c = fit.cylinder;
+        std::vector<RayPoint> kept;
+        kept.reserve(fused.points.size());
+        for (const RayPoint& rp : fused.points) {
+          const Eigen::Vector3d ray = rp.p_FP - rp.p_FS;
+          const double rho = ray.norm();
+          const double res = rho - alongRayHitRange(rp.p_FS, ray / rho, c.axis_point_F,
+                                                    c.axis_direction_F, c.radius_m);
+          if (std::abs(res) <= params.outlier_gate_sigma * rp.sigma_m) kept.push_back(rp);
+        }
+        if (kept.size() == fused.points.size() || kept.size() < 6) break;
+        fused.points = std::move(kept);
+        fit = fitCylinderAlongRays(fused.points, c, params.fit);
+      }
       if (fit.ok && fit.cylinder.radius_m > 0) {
         CylinderPrimitive c = fit.cylinder;
         c.radius_quadric_m = cyl->radius_quadric_m;

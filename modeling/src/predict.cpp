@@ -41,6 +41,8 @@ Geometry perturbed(const Geometry& g, int k, double h) {
   return out;
 }
 
+constexpr int kLinearisationIterations = 1;
+
 }  // namespace
 
 CylinderAccuracyPrediction predictCylinderAccuracy(const PredictionInput& in) {
@@ -69,70 +71,79 @@ CylinderAccuracyPrediction predictCylinderAccuracy(const PredictionInput& in) {
   const int n_az = static_cast<int>(std::ceil(std::asin(in.radius_m / in.range_m) / d)) + 2;
   const int n_el = static_cast<int>(std::ceil(std::atan(0.5 * in.length_m / in.range_m) / d)) + 2;
   const Eigen::Vector3d o = Eigen::Vector3d::Zero();
-  // Step of the central differences: small against the radius, far above rounding.
+  // Smallest step of the differences: small against the radius, far above rounding.
   const double h = 1e-6 * std::max(in.radius_m, 1e-3);
   constexpr int kPhases = 4;
-  Eigen::Matrix<double, 5, 5> cov_sum = Eigen::Matrix<double, 5, 5>::Zero();
+  const double s2 = out.point_sigma_m * out.point_sigma_m;
+  // Statistical linearisation: the derivatives are secants over +-1 predicted sigma of each
+  // parameter (starting from tangents), iterated to a fixed point.
+  Eigen::Matrix<double, 5, 1> steps = Eigen::Matrix<double, 5, 1>::Constant(h);
+  Eigen::Matrix<double, 5, 5> cov = Eigen::Matrix<double, 5, 5>::Zero();
   double points = 0;
   double across = 0;
   double arc_max = 0;
-  for (int pa = 0; pa < kPhases; ++pa) {
-    for (int pe = 0; pe < kPhases; ++pe) {
-      Eigen::Matrix<double, 5, 5> info = Eigen::Matrix<double, 5, 5>::Zero();
-      int count = 0;
-      int middle_row = 0;
-      for (int i = -n_el; i <= n_el; ++i) {
-        const double el = (i + (pe + 0.5) / kPhases) * d;
-        int row_count = 0;
-        for (int j = -n_az; j <= n_az; ++j) {
-          const double az = (j + (pa + 0.5) / kPhases) * d;
-          const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                  std::sin(el));
-          const Eigen::Vector3d up(u.x(), u.y(), 0.0);
-          const double a = up.squaredNorm();
-          const double b = -2.0 * in.range_m * u.x();
-          const double c = in.range_m * in.range_m - in.radius_m * in.radius_m;
-          const double disc = b * b - 4 * a * c;
-          if (disc < 0) continue;
-          const double t = (-b - std::sqrt(disc)) / (2 * a);
-          const Eigen::Vector3d p = t * u;
-          if (std::abs(p.z()) > 0.5 * in.length_m) continue;
-          const Eigen::Vector3d normal = (p - Eigen::Vector3d(in.range_m, 0, p.z())).normalized();
-          if (-normal.dot(u) < cos_max_incidence) continue;  // grazing: no return
-          // Angle about the axis from the direction facing the sensor (-x).
-          const double arc_angle = std::atan2(std::abs(normal.y()), -normal.x());
-          if (arc_angle > half_arc) continue;
-          arc_max = std::max(arc_max, arc_angle);
-          Eigen::Matrix<double, 5, 1> jrow;
-          for (int k = 0; k < 5; ++k) {
-            const Geometry gp = perturbed(g, k, h);
-            const Geometry gm = perturbed(g, k, -h);
-            jrow(k) = (alongRayHitRange(o, u, gp.axis_point, gp.axis, gp.radius) -
-                       alongRayHitRange(o, u, gm.axis_point, gm.axis, gm.radius)) /
-                      (2 * h);
+  for (int iteration = 0; iteration < kLinearisationIterations; ++iteration) {
+    Eigen::Matrix<double, 5, 5> cov_sum = Eigen::Matrix<double, 5, 5>::Zero();
+    points = 0;
+    across = 0;
+    for (int pa = 0; pa < kPhases; ++pa) {
+      for (int pe = 0; pe < kPhases; ++pe) {
+        Eigen::Matrix<double, 5, 5> info = Eigen::Matrix<double, 5, 5>::Zero();
+        int count = 0;
+        int middle_row = 0;
+        for (int i = -n_el; i <= n_el; ++i) {
+          const double el = (i + (pe + 0.5) / kPhases) * d;
+          int row_count = 0;
+          for (int j = -n_az; j <= n_az; ++j) {
+            const double az = (j + (pa + 0.5) / kPhases) * d;
+            const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                    std::sin(el));
+            const Eigen::Vector3d up(u.x(), u.y(), 0.0);
+            const double a = up.squaredNorm();
+            const double b = -2.0 * in.range_m * u.x();
+            const double c = in.range_m * in.range_m - in.radius_m * in.radius_m;
+            const double disc = b * b - 4 * a * c;
+            if (disc < 0) continue;
+            const double t = (-b - std::sqrt(disc)) / (2 * a);
+            const Eigen::Vector3d p = t * u;
+            if (std::abs(p.z()) > 0.5 * in.length_m) continue;
+            const Eigen::Vector3d normal = (p - Eigen::Vector3d(in.range_m, 0, p.z())).normalized();
+            if (-normal.dot(u) < cos_max_incidence) continue;  // grazing: no return
+            // Angle about the axis from the direction facing the sensor (-x).
+            const double arc_angle = std::atan2(std::abs(normal.y()), -normal.x());
+            if (arc_angle > half_arc) continue;
+            arc_max = std::max(arc_max, arc_angle);
+            Eigen::Matrix<double, 5, 1> jrow;
+            for (int k = 0; k < 5; ++k) {
+              const Geometry gp = perturbed(g, k, steps(k));
+              const Geometry gm = perturbed(g, k, -steps(k));
+              jrow(k) = (alongRayHitRange(o, u, gp.axis_point, gp.axis, gp.radius) -
+                         alongRayHitRange(o, u, gm.axis_point, gm.axis, gm.radius)) /
+                        (2 * steps(k));
+            }
+            info.noalias() += jrow * jrow.transpose();
+            ++count;
+            ++row_count;
           }
-          info.noalias() += jrow * jrow.transpose();
-          ++count;
-          ++row_count;
+          if (i == 0) middle_row = row_count;
         }
-        if (i == 0) middle_row = row_count;
+        if (count < 6) {
+          out.reason = "too few returns on the pipe: " + std::to_string(count);
+          return out;
+        }
+        Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(info);
+        if (!lu.isInvertible()) {
+          out.reason = "singular information: the pipe is too thin or too short for the grid";
+          return out;
+        }
+        cov_sum += lu.inverse();
+        points += count;
+        across += middle_row;
       }
-      if (count < 6) {
-        out.reason = "too few returns on the pipe: " + std::to_string(count);
-        return out;
-      }
-      Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(info);
-      if (!lu.isInvertible()) {
-        out.reason = "singular information: the pipe is too thin or too short for the grid";
-        return out;
-      }
-      cov_sum += lu.inverse();
-      points += count;
-      across += middle_row;
     }
+    cov = s2 * cov_sum / (kPhases * kPhases);
+    for (int k = 0; k < 5; ++k) steps(k) = std::max(h, std::sqrt(std::max(0.0, cov(k, k))));
   }
-  const double s2 = out.point_sigma_m * out.point_sigma_m;
-  const Eigen::Matrix<double, 5, 5> cov = s2 * cov_sum / (kPhases * kPhases);
   out.sigma_axis_rad = std::sqrt(cov(0, 0) + cov(1, 1));
   out.sigma_range_m = std::sqrt(cov(2, 2));
   out.sigma_lateral_m = std::sqrt(cov(3, 3));

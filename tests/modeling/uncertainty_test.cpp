@@ -162,10 +162,12 @@ TEST(AlongRayFit, UnbiasedRadiusAndHonestIntervalsOver200RandomCylinders) {
         100 * s.coverage());
   }
   // Honest only if the standard error is well below the tolerance.
-  ASSERT_LT(3.0 * ours.standardError(), kBiasTol_m) << "too few trials to test a 1 mm bias";
-  EXPECT_GE(ours.trials, kTrials * 95 / 100);
-  EXPECT_NEAR(ours.mean(), 0.0, kBiasTol_m);
-  EXPECT_NEAR(ours.coverage(), 0.95, kCoverageTol);
+  for (const Stats* s : {&existing, &ours}) {
+    ASSERT_LT(3.0 * s->standardError(), kBiasTol_m) << "too few trials to test a 1 mm bias";
+    EXPECT_GE(s->trials, kTrials * 95 / 100);
+    EXPECT_NEAR(s->mean(), 0.0, kBiasTol_m);
+    EXPECT_NEAR(s->coverage(), 0.95, kCoverageTol);
+  }
 }
 
 TEST(AlongRayFit, BadInputIsAResultOrAnError) {

@@ -17,7 +17,8 @@
 ///   plane_overlap_margin_m).
 /// Merged cylinders are refit by fitCylinderAlongRays on all their points, each with its own
 /// view's sensor origin and sigma (the multi-origin along-ray ML fit), started from the member
-/// with the most points; extents are recomputed from all points (the union). Merged planes are
+/// with the most points, then trimmed (outlier_gate_sigma, trim_rounds); extents are recomputed
+/// from the kept points (the union). Merged planes are
 /// a least-squares plane through all points (range noise is unbiased for a plane) with the
 /// convex outline of all points. Quadric patches are passed through. A failed refit keeps the
 /// best-supported member (noted in `notes`).
@@ -69,6 +70,10 @@ struct FusionParams {
   double max_normal_angle_rad = 5.0 * std::numbers::pi / 180.0;  ///< (0, pi/2]
   double max_plane_offset_m = 0.05;                              ///< > 0
   double plane_overlap_margin_m = 0.1;                           ///< >= 0
+  /// Cylinder refits are trimmed: points with |along-ray residual| beyond this many sigmas of
+  /// the current fit are dropped and the fit repeated (segmentation leaks at junctions). > 0.
+  double outlier_gate_sigma = 3.0;
+  int trim_rounds = 3;  ///< >= 0; 0 = no trimming
   AlongRayFitParams fit;
 };
 

@@ -7,10 +7,16 @@
 /// The model is the one the fit uses (uncertainty.h): every pixel ray that meets the pipe gives
 /// a range with Gaussian noise sigma / sqrt(frames) along the ray. The prediction is the
 /// Cramer-Rao bound of the five cylinder parameters, (J'J)^-1 sigma^2 with J the derivatives of
-/// the noise-free hit ranges (central differences of alongRayHitRange, no sampling), for a pipe
+/// the noise-free hit ranges (no sampling), for a pipe
 /// whose axis is perpendicular to the view at `range_m` on the boresight. The pixel grid's phase
 /// against the pipe changes which rays hit; the prediction is the mean covariance over a fixed
-/// 4 x 4 set of sub-pixel phases (deterministic quadrature).
+/// 4 x 4 set of sub-pixel phases (deterministic quadrature). Derivatives are central
+/// differences of alongRayHitRange (tangents; predict.cpp can iterate secants over +-1
+/// predicted sigma, kLinearisationIterations, which changed the figures by < 2%).
+///
+/// Validity: the bound is what the ML fit reaches when the pipe spans about 6 or more pixels
+/// across (pixels_across); thinner pipes make the fit strongly nonlinear and heavy-tailed, and
+/// the real error is larger than predicted (see docs/accuracy.md).
 ///
 /// Edge cases: rays beyond `max_incidence_rad` give no return (the scanner's grazing dropouts),
 /// so the silhouette's infinite sensitivity is never used; a `visible_arc_rad` > 0 keeps only the
