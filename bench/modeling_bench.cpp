@@ -27,7 +27,9 @@ struct Fixture {
     frame1 = {frames16.front()};
     roi = am::resolveRoi(params.roi, 256, 256);
     averaged = am::averageFrames(frames16, roi, params.averaging);
-    sigma_m = am::estimateRangeNoise(averaged, params.noise).sigma_m;
+    const am::NoiseEstimate noise = am::estimateRangeNoise(averaged, params.noise);
+    sigma_m = noise.sigma_m;
+    am::setPixelSigma(averaged, noise);  // as reconstruct does (range_dependent_noise)
     smoothed = am::smoothRange(averaged, sigma_m, params.smoothing);
     mesh = am::buildMesh(smoothed, sigma_m, params.mesh);
     planar = am::segmentPlanes(mesh, params.planar);
@@ -53,8 +55,8 @@ void BM_Average16Frames(benchmark::State& state) {
 void BM_NoiseAndSmoothing(benchmark::State& state) {
   auto& f = fixture();
   for (auto _ : state) {
-    const double s = am::estimateRangeNoise(f.averaged, f.params.noise).sigma_m;
-    benchmark::DoNotOptimize(am::smoothRange(f.averaged, s, f.params.smoothing));
+    const am::NoiseEstimate noise = am::estimateRangeNoise(f.averaged, f.params.noise);
+    benchmark::DoNotOptimize(am::smoothRange(f.averaged, noise.sigma_m, f.params.smoothing));
   }
 }
 void BM_Mesh(benchmark::State& state) {
@@ -86,6 +88,8 @@ void BM_ReconstructOneFrame(benchmark::State& state) {
 
 }  // namespace
 
+// Stages 2-6 on a full frame: averaging (16 frames), noise + smoothing, mesh, planar, quadric,
+// extraction. Run: build-*/bench/modeling_bench (the CPU column is the figure on a loaded host).
 BENCHMARK(BM_AverageOneFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Average16Frames)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoiseAndSmoothing)->Unit(benchmark::kMillisecond);

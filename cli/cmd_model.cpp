@@ -1,6 +1,7 @@
 /// `artisan model SCAN.pcd... [--roi r0,c0,r1,c1] [--debug-dir D] [--json] -o world.json`:
 /// reconstructs planes and cylinders from frames of one pose (the paper's modeling chain).
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,7 @@
 
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
+#include "artisan/common/pgm.h"
 #include "artisan/common/png.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/twin/world_model.h"
@@ -24,8 +26,10 @@ struct ModelOptions {
   std::vector<std::string> scans;
   std::string roi;
   std::string debug_dir;
+  std::string segmentation;  ///< 16-bit PGM of the quadric region labels (label + 1)
   std::string output;
   bool json = false;
+  bool timings = false;
   double sigma_m = 0.0;
 };
 
@@ -73,6 +77,24 @@ void runModel(const ModelOptions& o) {
   }
   twin::saveWorld(world, o.output);
 
+  if (!o.segmentation.empty()) {
+    // Full image size, ROI offset applied: value = quadric region label + 1, 0 = no region.
+    const int width = frames.front().width;
+    const int height = frames.front().height;
+    std::vector<std::uint16_t> values(static_cast<std::size_t>(width) * height, 0);
+    for (int r = 0; r < result.roi.rows; ++r) {
+      for (int c = 0; c < result.roi.cols; ++c) {
+        const int label = result.quadric_labels[static_cast<std::size_t>(r) * result.roi.cols + c];
+        if (label < 0) continue;
+        ARTISAN_THROW_UNLESS(label < 65535, "--segmentation: region label ", label,
+                             " does not fit a 16-bit PGM");
+        values[static_cast<std::size_t>(result.roi.row0 + r) * width + result.roi.col0 + c] =
+            static_cast<std::uint16_t>(label + 1);
+      }
+    }
+    writePgm16(o.segmentation, width, height, values);
+  }
+
   if (!o.debug_dir.empty()) {
     ensureDirectory(o.debug_dir);
     for (const modeling::DebugImage& d : modeling::debugImages(result)) {
@@ -88,7 +110,10 @@ void runModel(const ModelOptions& o) {
     j["mesh_vertices"] = result.mesh_vertices;
     j["planar_regions"] = result.planar_regions;
     j["quadric_regions"] = result.quadric_regions;
-    for (const auto& t : result.timings) j["timings_s"][t.stage] = t.seconds;
+    for (const auto& t : result.timings) {
+      j["timings_s"][t.stage] = t.seconds;
+      j["cpu_timings_s"][t.stage] = t.cpu_seconds;
+    }
     j["primitives"] = nlohmann::json::parse(twin::worldToJsonString(world))["primitives"];
     for (const auto& r : result.rejected) {
       j["rejected"].push_back({{"region", r.region},
@@ -110,9 +135,19 @@ void runModel(const ModelOptions& o) {
                 describe(p).c_str());
   }
   double total = 0;
-  for (const auto& t : result.timings) total += t.seconds;
-  std::printf("%zu rejected candidate(s); %.0f ms; wrote %s\n", result.rejected.size(), total * 1e3,
-              o.output.c_str());
+  double total_cpu = 0;
+  for (const auto& t : result.timings) {
+    total += t.seconds;
+    total_cpu += t.cpu_seconds;
+  }
+  if (o.timings) {
+    for (const auto& t : result.timings) {
+      std::printf("  %-22s %8.1f ms cpu %8.1f ms wall\n", t.stage.c_str(), t.cpu_seconds * 1e3,
+                  t.seconds * 1e3);
+    }
+  }
+  std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
+              result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());
 }
 
 void addModelCommand(CLI::App& app) {
@@ -130,7 +165,11 @@ void addModelCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--debug-dir", options->debug_dir,
                   "Write a PNG per stage (smoothed range, mesh, planar and quadric regions)");
+  cmd->add_option("--segmentation", options->segmentation,
+                  "Write the quadric region labels as a 16-bit PGM (label + 1, 0 = none; full "
+                  "image size) for artisan eval --segmentation");
   cmd->add_flag("--json", options->json, "Print the result as JSON");
+  cmd->add_flag("--timings", options->timings, "Print the CPU and wall time of each stage");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

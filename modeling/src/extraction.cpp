@@ -221,6 +221,24 @@ void runRefinement(Refined& r, double sigma_m, const ExtractionParams& params) {
   if (!std::isfinite(r.rms)) r.rms = std::numeric_limits<double>::infinity();
 }
 
+/// Huber weights and RMS of the current model on the functor's points (all of them).
+void evaluateAll(Refined& r, double sigma_m, const ExtractionParams& params) {
+  const std::size_t n = r.functor.points->size();
+  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
+  const CylinderModel m = r.functor.param.model(r.x);
+  r.sqrt_w.assign(n, 1.0);
+  double sum_sq = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double res = r.functor.residual(m, (*r.functor.points)[i]);
+    sum_sq += res * res;
+    const double a = std::abs(res);
+    r.sqrt_w[i] = a <= huber ? 1.0 : std::sqrt(huber / a);
+  }
+  r.functor.sqrt_weights = &r.sqrt_w;
+  r.rms = std::sqrt(sum_sq / static_cast<double>(n));
+  if (!std::isfinite(r.rms)) r.rms = std::numeric_limits<double>::infinity();
+}
+
 }  // namespace
 
 QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
@@ -324,11 +342,21 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
     ne.computeDirect(nn);
     axes.push_back(ne.eigenvectors().col(0).normalized());
   }
+  // Large regions (a 640 x 480 camera's mug has thousands of points): the iterations run on
+  // an even subsample, the final weights, RMS and covariance on all points.
+  std::vector<Eigen::Vector3d> subsample;
+  const std::vector<Eigen::Vector3d>* fit_points = &points;
+  if (params.max_refinement_points > 0 && n > params.max_refinement_points) {
+    const std::size_t stride =
+        (n + params.max_refinement_points - 1) / params.max_refinement_points;
+    for (std::size_t i = 0; i < n; i += stride) subsample.push_back(points[i]);
+    fit_points = &subsample;
+  }
   Refined best;
   for (const Eigen::Vector3d& axis : axes) {
-    const auto init = circleInit(points, centroid, axis);
+    const auto init = circleInit(*fit_points, centroid, axis);
     if (!init || init->radius > 5.0 * params.max_radius_m) continue;
-    Refined r = refine(points, p_FS, *init, params);
+    Refined r = refine(*fit_points, p_FS, *init, params);
     runRefinement(r, sigma_m, params);
     if (r.rms < best.rms) best = std::move(r);
   }
@@ -336,8 +364,12 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
     return reject(quadric_reason.empty() ? std::string("no cylinder initial guess")
                                          : quadric_reason);
   }
-  best.functor.sqrt_weights = &best.sqrt_w;
   best.functor.points = &points;
+  if (fit_points != &points) {
+    evaluateAll(best, sigma_m, params);
+  } else {
+    best.functor.sqrt_weights = &best.sqrt_w;
+  }
   const Eigen::VectorXd& x = best.x;
   CylinderModel model = best.functor.param.model(x);
   if (model.radius < 0) model.radius = -model.radius;
@@ -427,9 +459,12 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> normals(quadrics.regions.size());
+  // Range-dependent noise: each region's tests use its own noise, the median over its pixels.
+  std::vector<std::vector<float>> region_sigma(quadrics.regions.size());
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     const int label = quadrics.labels[i];
     if (label < 0) continue;
+    region_sigma[label].push_back(static_cast<float>(mesh.sigmaAt(i) / sigma_m));
     points[label].push_back(mesh.p_FP[i]);
     normals[label].push_back(mesh.normal_F[i]);
     if (use_raw && unsmoothed->valid(i)) raw_points[label].push_back(unsmoothed->point_F(i));
@@ -442,6 +477,13 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     const std::vector<Eigen::Vector3d>& pts = points[k];
     if (pts.size() < params.min_reported_points) continue;
     const int label = static_cast<int>(k);
+    std::vector<float>& scales = region_sigma[k];
+    std::nth_element(scales.begin(),
+                     scales.begin() + static_cast<std::ptrdiff_t>(scales.size() / 2), scales.end());
+    const double scale = scales[scales.size() / 2];
+    const double region_sigma_m = scale * sigma_m;
+    const double region_vertex_sigma_m = scale * mesh.vertex_sigma_m;
+    const double region_raw_sigma_m = scale * unsmoothed_sigma_m;
     PlaneMoments pm;
     const Eigen::Vector3d first = pts.front();
     for (const auto& p : pts) pm.add(p - first);
@@ -485,23 +527,38 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       emitPlane();
       continue;
     }
-    CylinderFitResult cyl =
-        use_raw ? fitCylinder(raw_points[k], mesh.p_FS, unsmoothed_sigma_m, params, &normals[k])
-                : fitCylinder(pts, mesh.p_FS, sigma_m, params, &normals[k]);
     // Compare with the plane through the same points, in the same units.
     double plane_rms_cmp = plane_rms;
-    if (use_raw && cyl.ok) {
+    if (use_raw) {
       PlaneMoments raw;
       for (const auto& p : raw_points[k]) raw.add(p - first);
       plane_rms_cmp = std::sqrt(raw.fitError() / std::max(1.0, raw.w));
     }
-    const double gain = static_cast<double>(pts.size()) *
-                        (plane_rms_cmp * plane_rms_cmp - cyl.rms_m * cyl.rms_m) /
-                        std::max(cyl.rms_m * cyl.rms_m, 1e-18);
+    // The cylinder's improvement over the plane is measured against the larger of its own RMS
+    // and the noise: no model explains points better than their noise, and a cylinder that
+    // does (a few-mm bump of a stereo surface fitted to its correlated noise) has found noise,
+    // not a pipe. The noise bound also decides before any fit when no cylinder could pass.
+    const double cmp_sigma_m = use_raw ? region_raw_sigma_m : region_vertex_sigma_m;
+    const auto gainOver = [&](double rms_m) {
+      const double ref2 = std::max(rms_m * rms_m, cmp_sigma_m * cmp_sigma_m);
+      return static_cast<double>(pts.size()) * (plane_rms_cmp * plane_rms_cmp - ref2) /
+             std::max(ref2, 1e-18);
+    };
+    CylinderFitResult cyl;
+    if (gainOver(0.0) < params.min_cylinder_gain) {
+      cyl.reason = "a plane explains the points within the noise: plane rms " +
+                   format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) + " m (gain " +
+                   format(gainOver(0.0)) + ")";
+    } else {
+      cyl = use_raw ? fitCylinder(raw_points[k], mesh.p_FS, region_raw_sigma_m, params, &normals[k])
+                    : fitCylinder(pts, mesh.p_FS, region_sigma_m, params, &normals[k]);
+    }
+    const double gain = gainOver(cyl.rms_m);
     if (cyl.ok && gain < params.min_cylinder_gain) {
       cyl.ok = false;
       cyl.reason = "a plane explains the points as well: cylinder rms " + format(cyl.rms_m) +
-                   " m vs plane rms " + format(plane_rms_cmp) + " m (gain " + format(gain) + ")";
+                   " m vs plane rms " + format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) +
+                   " m (gain " + format(gain) + ")";
     }
     if (cyl.ok && use_raw) {
       // The paper's estimate comes from the segmented (smoothed) points it merged.
@@ -521,7 +578,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       continue;
     }
     out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
-    if (plane_rms <= params.max_plane_rms_sigma * mesh.vertex_sigma_m) {
+    if (plane_rms <= params.max_plane_rms_sigma * region_vertex_sigma_m) {
       emitPlane();
       continue;
     }

@@ -1,6 +1,7 @@
 #include "artisan/modeling/mesh.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -29,6 +30,7 @@ GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& pa
   mesh.p_FS = image.p_FS;
   mesh.sigma_m = sigma_m;
   mesh.vertex_sigma_m = sigma_m * image.noise_scale;
+  if (image.sigma_px.size() == image.size()) mesh.sigma_px = image.sigma_px;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   mesh.p_FP.assign(image.size(), Eigen::Vector3d(nan, nan, nan));
   mesh.links.assign(image.size(), 0);
@@ -53,8 +55,8 @@ GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& pa
         const double angle =
             2.0 * std::asin(std::min(1.0f, 0.5f * (image.ray_F[i] - image.ray_F[j]).norm()));
         const double range = 0.5 * (image.range_m[i] + image.range_m[j]);
-        const double threshold =
-            params.spacing_factor * range * angle + params.sigma_factor * sigma_m;
+        const double threshold = params.spacing_factor * range * angle +
+                                 params.sigma_factor * std::max(mesh.sigmaAt(i), mesh.sigmaAt(j));
         if ((mesh.p_FP[i] - mesh.p_FP[j]).norm() < threshold) {
           mesh.links[i] |= static_cast<std::uint8_t>(1U << k);
           mesh.links[j] |= static_cast<std::uint8_t>(1U << (k + 4));

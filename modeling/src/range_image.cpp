@@ -172,33 +172,187 @@ RangeImage averageFrames(const std::vector<OrganizedScan>& frames, const PixelRe
   return out;
 }
 
+double NoiseEstimate::sigmaAt(double range_m) const {
+  if (band_range_m.empty()) return sigma_m;
+  if (range_m <= band_range_m.front()) return band_sigma_m.front();
+  if (range_m >= band_range_m.back()) return band_sigma_m.back();
+  const auto it = std::upper_bound(band_range_m.begin(), band_range_m.end(), range_m);
+  const auto k = static_cast<std::size_t>(it - band_range_m.begin());
+  const double t = (range_m - band_range_m[k - 1]) / (band_range_m[k] - band_range_m[k - 1]);
+  return band_sigma_m[k - 1] + t * (band_sigma_m[k] - band_sigma_m[k - 1]);
+}
+
+namespace {
+
+struct WindowSample {
+  float range_m;
+  float s2;   ///< RSS / dof of the window's plane fit, m^2
+  float dof;  ///< degrees of freedom
+};
+
+/// Window plane fits in range space; `noise` (may be empty) widens the same-surface gate.
+std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int stride, bool quadratic,
+                                     const NoiseEstimate* noise) {
+  const int w = image.width;
+  const int h = image.height;
+  const int full = (2 * rad + 1) * (2 * rad + 1);
+  // 80% of the window, and enough for the 6 parameters plus 4 degrees of freedom.
+  const int min_n = std::max(10, (4 * full + 4) / 5);
+  std::vector<WindowSample> out;
+  const int n_par = quadratic ? 6 : 3;
+  out.reserve(image.size() / static_cast<std::size_t>(stride * stride) + 1);
+  for (int r = rad; r + rad < h; r += stride) {
+    for (int c = rad; c + rad < w; c += stride) {
+      const std::size_t i = image.index(r, c);
+      if (!image.valid(i)) continue;
+      const double ri = image.range_m[i];
+      // Angular pixel spacing from the data (any organized scan): the neighbour to the right
+      // or below.
+      double spacing = 0.0;
+      for (const std::size_t j : {image.index(r, c + 1), image.index(r + 1, c)}) {
+        if (image.valid(j)) spacing = std::max(spacing, rayAngle(image.ray_F[i], image.ray_F[j]));
+      }
+      if (!(spacing > 0.0)) continue;
+      const double sigma = noise != nullptr ? noise->sigmaAt(ri) : 0.0;
+      using Vector6d = Eigen::Matrix<double, 6, 1>;
+      Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+      Vector6d atb = Vector6d::Zero();
+      double btb = 0.0;
+      int n = 0;
+      for (int dr = -rad; dr <= rad; ++dr) {
+        for (int dc = -rad; dc <= rad; ++dc) {
+          const std::size_t j = image.index(r + dr, c + dc);
+          if (!image.valid(j)) continue;
+          const double d = image.range_m[j] - ri;
+          const int steps = std::max(std::abs(dr), std::abs(dc));
+          // Same surface up to 76 deg incidence (4 x spacing per pixel step) plus 3 sigma.
+          if (std::abs(d) >= 4.0 * ri * spacing * steps + 3.0 * sigma + 1e-9) continue;
+          Vector6d a;
+          a << 1.0, dr, dc, dr * dr, dr * dc, dc * dc;
+          if (!quadratic) a.tail<3>().setZero();
+          ata.noalias() += a * a.transpose();
+          atb += a * d;
+          btb += d * d;
+          ++n;
+        }
+      }
+      if (n < min_n) continue;
+      if (!quadratic) ata.bottomRightCorner<3, 3>().setIdentity();  // unused parameters: 0
+      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(ata);
+      if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-8) continue;
+      const Vector6d x = ldlt.solve(atb);
+      const double rss = std::max(0.0, btb - x.dot(atb));
+      out.push_back({static_cast<float>(ri), static_cast<float>(rss / (n - n_par)),
+                     static_cast<float>(n - n_par)});
+    }
+  }
+  return out;
+}
+
+NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& image,
+                           const NoiseEstimationParams& params) {
+  NoiseEstimate out;
+  out.samples = samples.size();
+  if (samples.empty()) {
+    out.sigma_m = params.min_sigma_m;
+    return out;
+  }
+  std::sort(samples.begin(), samples.end(),
+            [](const WindowSample& a, const WindowSample& b) { return a.range_m < b.range_m; });
+  const std::size_t bands = std::clamp<std::size_t>(samples.size() / params.min_samples_per_band, 1,
+                                                    static_cast<std::size_t>(params.max_bands));
+  std::vector<float> s2;
+  for (std::size_t b = 0; b < bands; ++b) {
+    const std::size_t lo = samples.size() * b / bands;
+    const std::size_t hi = samples.size() * (b + 1) / bands;
+    s2.clear();
+    double dof = 0.0;
+    for (std::size_t k = lo; k < hi; ++k) {
+      s2.push_back(samples[k].s2);
+      dof += samples[k].dof;
+    }
+    dof /= static_cast<double>(hi - lo);
+    // Median of chi^2_k / k (Wilson-Hilferty): (1 - 2 / (9k))^3.
+    const double chi2_median = std::pow(1.0 - 2.0 / (9.0 * dof), 3.0);
+    const double sigma = std::sqrt(quantile(s2, 0.5) / chi2_median);
+    out.band_range_m.push_back(samples[(lo + hi) / 2].range_m);
+    out.band_sigma_m.push_back(std::max(params.min_sigma_m, sigma));
+  }
+  // Bands of (nearly) equal range would make the interpolation ill-defined: merge them.
+  for (std::size_t k = 1; k < out.band_range_m.size();) {
+    if (out.band_range_m[k] - out.band_range_m[k - 1] < 1e-6) {
+      out.band_sigma_m[k - 1] = 0.5 * (out.band_sigma_m[k - 1] + out.band_sigma_m[k]);
+      out.band_range_m.erase(out.band_range_m.begin() + static_cast<std::ptrdiff_t>(k));
+      out.band_sigma_m.erase(out.band_sigma_m.begin() + static_cast<std::ptrdiff_t>(k));
+    } else {
+      ++k;
+    }
+  }
+  std::vector<float> per_pixel;
+  per_pixel.reserve(image.size());
+  out.sigma_m = out.band_sigma_m.front();  // sigmaAt needs sigma_m only without bands
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image.valid(i)) per_pixel.push_back(static_cast<float>(out.sigmaAt(image.range_m[i])));
+  }
+  out.sigma_m = std::max(params.min_sigma_m, quantile(per_pixel, 0.5));
+  return out;
+}
+
+}  // namespace
+
 NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationParams& params) {
   ARTISAN_THROW_UNLESS(params.min_sigma_m > 0.0, "noise estimation: min_sigma_m must be > 0, got ",
                        params.min_sigma_m);
-  std::vector<float> d2;
-  d2.reserve(image.size());
-  const auto at = [&](int r, int c) { return image.range_m[image.index(r, c)]; };
-  for (int r = 0; r < image.height; ++r) {
-    for (int c = 0; c < image.width; ++c) {
-      const float v = at(r, c);
-      if (!std::isfinite(v)) continue;
-      if (c > 0 && c + 1 < image.width) {
-        const float a = at(r, c - 1);
-        const float b = at(r, c + 1);
-        if (std::isfinite(a) && std::isfinite(b)) d2.push_back(std::abs(a - 2 * v + b));
-      }
-      if (r > 0 && r + 1 < image.height) {
-        const float a = at(r - 1, c);
-        const float b = at(r + 1, c);
-        if (std::isfinite(a) && std::isfinite(b)) d2.push_back(std::abs(a - 2 * v + b));
-      }
-    }
+  ARTISAN_THROW_UNLESS(params.window_radius_px >= 2 && params.window_radius_px <= 3,
+                       "noise estimation: window_radius_px must be in [2, 3], got ",
+                       params.window_radius_px);
+  ARTISAN_THROW_UNLESS(params.stride_px >= 1 && params.stride_px <= 4,
+                       "noise estimation: stride_px must be in [1, 4], got ", params.stride_px);
+  ARTISAN_THROW_UNLESS(params.correlation_window_px == 0 ||
+                           (params.correlation_window_px >= params.window_radius_px &&
+                            params.correlation_window_px <= 8),
+                       "noise estimation: correlation_window_px must be 0 or in [",
+                       params.window_radius_px, ", 8], got ", params.correlation_window_px);
+  ARTISAN_THROW_UNLESS(params.max_bands >= 1 && params.max_bands <= 32,
+                       "noise estimation: max_bands must be in [1, 32], got ", params.max_bands);
+  ARTISAN_THROW_UNLESS(params.min_samples_per_band >= 10,
+                       "noise estimation: min_samples_per_band must be >= 10, got ",
+                       params.min_samples_per_band);
+  // Pass 1 gates neighbours on geometry alone; pass 2 adds 3 sigma of the first estimate, so
+  // noisy pixels of one surface are not mistaken for edges (which would bias sigma low).
+  const int rad = params.window_radius_px;
+  const NoiseEstimate first =
+      bandEstimate(windowFits(image, rad, params.stride_px, true, nullptr), image, params);
+  NoiseEstimate white =
+      bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image, params);
+  white.white_sigma_m = white.sigma_m;
+  if (params.correlation_window_px <= 0) return white;
+  // Spatially correlated noise (stereo matching windows, Kinect disparity smoothing): the
+  // waviness a region's plane sees is larger than the pixel-to-pixel noise. Plane fits over a
+  // wider window measure it; each band takes the larger of the two.
+  const int wide = params.correlation_window_px;
+  const NoiseEstimate correlated =
+      bandEstimate(windowFits(image, wide, std::max(params.stride_px, wide / 2 + 1), false, &white),
+                   image, params);
+  if (correlated.samples < params.min_samples_per_band) return white;
+  for (std::size_t b = 0; b < white.band_range_m.size(); ++b) {
+    white.band_sigma_m[b] =
+        std::max(white.band_sigma_m[b], correlated.sigmaAt(white.band_range_m[b]));
   }
-  NoiseEstimate out;
-  out.samples = d2.size();
-  // |N(0, 6 sigma^2)|: its 68.3% quantile is sqrt(6) sigma.
-  out.sigma_m = std::max(params.min_sigma_m, quantile(d2, 0.683) / std::sqrt(6.0));
-  return out;
+  std::vector<float> per_pixel;
+  per_pixel.reserve(image.size());
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image.valid(i)) per_pixel.push_back(static_cast<float>(white.sigmaAt(image.range_m[i])));
+  }
+  white.sigma_m = std::max(params.min_sigma_m, quantile(per_pixel, 0.5));
+  return white;
+}
+
+void setPixelSigma(RangeImage& image, const NoiseEstimate& noise) {
+  image.sigma_px.assign(image.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image.valid(i)) image.sigma_px[i] = static_cast<float>(noise.sigmaAt(image.range_m[i]));
+  }
 }
 
 double jumpThreshold_m(double range_m, double ray_angle_rad, double sigma_m, double spacing_factor,
@@ -224,12 +378,18 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
                        params.window_radius_px);
   const int w = image.width;
   const int h = image.height;
+  const bool per_pixel = image.sigma_px.size() == image.size();
+  // Noise of a pair of pixels: the larger of the two (range-dependent sensors).
+  const auto pairSigma = [&](std::size_t i, std::size_t j) {
+    return per_pixel ? std::max(image.sigma_px[i], image.sigma_px[j]) : sigma_m;
+  };
   const auto same = [&](std::size_t i, std::size_t j) {
     if (!image.valid(j)) return 0;  // 0 = no return
     const double ri = image.range_m[i];
     const double rj = image.range_m[j];
-    const double g = jumpThreshold_m(0.5 * (ri + rj), rayAngle(image.ray_F[i], image.ray_F[j]),
-                                     sigma_m, params.jump_spacing_factor, params.jump_sigma_factor);
+    const double g =
+        jumpThreshold_m(0.5 * (ri + rj), rayAngle(image.ray_F[i], image.ray_F[j]), pairSigma(i, j),
+                        params.jump_spacing_factor, params.jump_sigma_factor);
     if (std::abs(rj - ri) < g) return 1;  // same surface
     return rj > ri ? 2 : 3;               // 2 = neighbour farther, 3 = neighbour nearer
   };
@@ -285,7 +445,8 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
           const int steps = std::max(std::abs(dr), std::abs(dc));
           const double g =
               jumpThreshold_m(0.5 * (ri + rj), rayAngle(cleaned.ray_F[i], cleaned.ray_F[j]),
-                              sigma_m, params.jump_spacing_factor, params.jump_sigma_factor) +
+                              pairSigma(i, j), params.jump_spacing_factor,
+                              params.jump_sigma_factor) +
               (steps - 1) * params.jump_spacing_factor * ri *
                   rayAngle(cleaned.ray_F[i], cleaned.ray_F[j]) / steps;
           if (std::abs(rj - ri) >= g) continue;

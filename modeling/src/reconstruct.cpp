@@ -5,6 +5,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <variant>
 
@@ -14,17 +15,28 @@ namespace artisan::modeling {
 
 namespace {
 
+/// Wall-clock and this thread's CPU time per stage: on a loaded machine the wall time of a
+/// stage says little about its cost; the CPU time is what the 50 ms target is about.
 class Stopwatch {
  public:
-  double lap() {
+  StageTiming lap(std::string stage) {
     const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
+    const double cpu = threadCpuSeconds();
+    StageTiming t{std::move(stage), std::chrono::duration<double>(now - last_).count(),
+                  cpu - last_cpu_};
     last_ = now;
-    return s;
+    last_cpu_ = cpu;
+    return t;
   }
 
  private:
+  static double threadCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+  double last_cpu_ = threadCpuSeconds();
 };
 
 std::array<std::uint8_t, 3> labelColour(int label) {
@@ -44,27 +56,34 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   ModelResult out;
   Stopwatch clock;
   out.roi = resolveRoi(params.roi, frames.front().width, frames.front().height);
-  const RangeImage averaged = averageFrames(frames, out.roi, params.averaging);
-  out.timings.push_back({"temporal averaging", clock.lap()});
-  out.sigma_m =
-      params.sigma_m > 0 ? params.sigma_m : estimateRangeNoise(averaged, params.noise).sigma_m;
-  out.timings.push_back({"noise estimate", clock.lap()});
+  RangeImage averaged = averageFrames(frames, out.roi, params.averaging);
+  out.timings.push_back(clock.lap("temporal averaging"));
+  if (params.sigma_m > 0) {
+    out.sigma_m = params.sigma_m;
+  } else {
+    const NoiseEstimate noise = estimateRangeNoise(averaged, params.noise);
+    out.sigma_m = noise.sigma_m;
+    out.noise_band_range_m = noise.band_range_m;
+    out.noise_band_sigma_m = noise.band_sigma_m;
+    if (params.range_dependent_noise) setPixelSigma(averaged, noise);
+  }
+  out.timings.push_back(clock.lap("noise estimate"));
   out.smoothed = smoothRange(averaged, out.sigma_m, params.smoothing);
   out.sigma_smoothed_m = out.sigma_m * out.smoothed.noise_scale;
-  out.timings.push_back({"spatial smoothing", clock.lap()});
+  out.timings.push_back(clock.lap("spatial smoothing"));
   out.mesh = buildMesh(out.smoothed, out.sigma_m, params.mesh);
   for (std::size_t i = 0; i < out.mesh.size(); ++i) out.mesh_vertices += out.mesh.vertex(i);
   out.mesh_edges = out.mesh.edgeCount();
-  out.timings.push_back({"mesh", clock.lap()});
+  out.timings.push_back(clock.lap("mesh"));
   PlanarSegmentation planar = segmentPlanes(out.mesh, params.planar);
   out.planar_regions = planar.regions.size();
-  out.timings.push_back({"planar segmentation", clock.lap()});
+  out.timings.push_back(clock.lap("planar segmentation"));
   QuadricSegmentation quadric = segmentQuadrics(out.mesh, planar, params.quadric);
   out.quadric_regions = quadric.regions.size();
-  out.timings.push_back({"quadric segmentation", clock.lap()});
+  out.timings.push_back(clock.lap("quadric segmentation"));
   Extraction extraction =
       extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
-  out.timings.push_back({"primitive extraction", clock.lap()});
+  out.timings.push_back(clock.lap("primitive extraction"));
   out.primitives = std::move(extraction.primitives);
   out.rejected = std::move(extraction.rejected);
   out.planar_labels = std::move(planar.labels);

@@ -30,6 +30,64 @@ struct QueueEntry {
 };
 using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
 
+/// The version pair of the newest queue entry of each region pair (open addressing, linear
+/// probing, keys never removed). The planar queue starts with one entry per mesh edge, so two
+/// regions sharing a boundary of k edges hold k entries; without this record each of them would
+/// be re-evaluated and re-pushed when popped stale (the former 926k pops / 670k re-pushes for
+/// 65.5k merges on 256 x 256). With it, a stale entry is dropped when an entry of the same pair
+/// at the current versions is already queued.
+class PairStamps {
+ public:
+  explicit PairStamps(std::size_t expected) {
+    std::size_t cap = 16;
+    while (cap < 2 * expected) cap *= 2;
+    keys_.assign(cap, kEmpty);
+    values_.assign(cap, 0);
+  }
+  /// Records (key -> value); returns false when key already maps to value.
+  bool update(std::uint64_t key, std::uint64_t value) {
+    std::size_t slot = find(key);
+    if (keys_[slot] == key) {
+      if (values_[slot] == value) return false;
+      values_[slot] = value;
+      return true;
+    }
+    keys_[slot] = key;
+    values_[slot] = value;
+    if (2 * ++size_ > keys_.size()) grow();
+    return true;
+  }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  [[nodiscard]] std::size_t find(std::uint64_t key) const {
+    const std::size_t mask = keys_.size() - 1;
+    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
+    while (keys_[slot] != kEmpty && keys_[slot] != key) slot = (slot + 1) & mask;
+    return slot;
+  }
+  void grow() {
+    std::vector<std::uint64_t> keys = std::move(keys_);
+    std::vector<std::uint64_t> values = std::move(values_);
+    keys_.assign(2 * keys.size(), kEmpty);
+    values_.assign(2 * keys.size(), 0);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (keys[k] == kEmpty) continue;
+      const std::size_t slot = find(keys[k]);
+      keys_[slot] = keys[k];
+      values_[slot] = values[k];
+    }
+  }
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint64_t> values_;
+  std::size_t size_ = 0;
+};
+
+std::uint64_t pairKey(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32) |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+
 int findRoot(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
@@ -71,10 +129,11 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int c = static_cast<int>(i) % w;
     const int degree = std::popcount(mesh.links[i]);
     const double weight = 1.0 / (1.0 + degree);
-    moments[i].add(mesh.p_FP[i] - ref, weight);
+    moments[i].add(mesh.p_FP[i] - ref, weight * mesh.weight(i));
     for (int k = 0; k < 8; ++k) {
       if (mesh.linked(i, k)) {
-        moments[i].add(mesh.p_FP[mesh.index(r + kMeshDr[k], c + kMeshDc[k])] - ref, weight);
+        const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
+        moments[i].add(mesh.p_FP[j] - ref, weight * mesh.weight(j));
       }
     }
     error[i] = moments[i].fitError();
@@ -99,6 +158,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   MinQueue queue(std::greater<>{}, std::move(initial));
 
   PlanarSegmentation out;
+  PairStamps stamps(queue.size());
   while (!queue.empty()) {
     QueueEntry top = queue.top();
     queue.pop();
@@ -106,8 +166,14 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int rb = findRoot(parent, top.b);
     if (ra == rb) continue;
     if (ra != top.a || rb != top.b || version[ra] != top.va || version[rb] != top.vb) {
-      // Stale: re-evaluate. Still the cheapest? Then it is current and merges now.
-      top = {cost(ra, rb), ra, rb, version[ra], version[rb]};
+      // Stale. An entry of this pair at the current versions already queued: drop this one.
+      const std::uint32_t va = version[ra];
+      const std::uint32_t vb = version[rb];
+      const std::uint64_t stamp = ra < rb ? (static_cast<std::uint64_t>(va) << 32) | vb
+                                          : (static_cast<std::uint64_t>(vb) << 32) | va;
+      if (!stamps.update(pairKey(ra, rb), stamp)) continue;
+      // Re-evaluate. Still the cheapest? Then it is current and merges now.
+      top = {cost(ra, rb), ra, rb, va, vb};
       if (!queue.empty() && top.cost > queue.top().cost) {
         queue.push(top);
         continue;
@@ -134,7 +200,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     }
     const int label = compact[root];
     out.labels[i] = label;
-    out.regions[label].moments.add(mesh.p_FP[i]);
+    out.regions[label].moments.add(mesh.p_FP[i], mesh.weight(i));
     ++out.regions[label].count;
   }
   for (PlanarRegion& region : out.regions) {
@@ -146,7 +212,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const Eigen::Vector3d mean = region.moments.s / region.moments.w;
     if (region.plane.normal_F.dot(mesh.p_FS - mean) < 0) region.plane.normal_F *= -1.0;
     region.plane.offset_m = region.plane.normal_F.dot(mean);
-    region.rms_m = std::sqrt(region.plane.sum_sq_m2 / static_cast<double>(region.count));
+    region.rms_m = std::sqrt(region.plane.sum_sq_m2 / region.moments.w);
   }
   return out;
 }
@@ -243,7 +309,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   for (std::size_t i = 0; i < n; ++i) {
     const int label = planar.labels[i];
     if (label < 0 || planar.regions[label].count < params.min_patch_points) continue;
-    qm[label].add(frame.toLocal(mesh.p_FP[i]));
+    qm[label].add(frame.toLocal(mesh.p_FP[i]), mesh.weight(i));
   }
   std::vector<bool> in_graph(static_cast<std::size_t>(np), false);
   std::vector<bool> flat(static_cast<std::size_t>(np), false);
@@ -308,6 +374,9 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
       ++out.links_rejected_by_boundary;
       return;
     }
+    // Far points of a range-dependent sensor weigh less than 1: a union whose weight is below
+    // a quadric's 9 parameters has no defined fit error.
+    if (qm[a].n + qm[b].n < 9.0) return;
     const double e = (qm[a] + qm[b]).fitError(frame, params.normalization);
     queue.push({e - error[a] - error[b], a, b, version[a], version[b]});
   };

@@ -46,8 +46,9 @@ struct ExtractionParams {
   /// The refined cylinder must explain the points: RMS residual <= this many sigma. > 0.
   double max_cylinder_rms_sigma = 3.0;
   /// ... and significantly better than the plane through the same points: the residual
-  /// reduction n (rms_plane^2 - rms_cyl^2) / rms_cyl^2 (a chi-square with 2 extra parameters
-  /// under the plane hypothesis) must exceed this. Range > 0. Default 30.
+  /// reduction n (rms_plane^2 - s^2) / s^2 with s = max(rms_cyl, region noise) (a chi-square
+  /// with 2 extra parameters under the plane hypothesis; the noise bound keeps a cylinder fitted
+  /// into correlated noise from looking significant) must exceed this. Range > 0. Default 30.
   double min_cylinder_gain = 30.0;
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
@@ -56,6 +57,10 @@ struct ExtractionParams {
   /// Huber threshold of the refinement, in sigma. > 0.
   double huber_sigma = 2.0;
   int max_iterations = 100;  ///< LM iterations per reweighting round, >= 1
+  /// The refinement iterates on at most this many points (an even subsample of larger regions;
+  /// final RMS, weights and covariance use all points). 0 = all. Default 1500: the fit's
+  /// precision is limited by the arc and the noise long before that.
+  std::size_t max_refinement_points = 1500;
   QuadricNormalization normalization = QuadricNormalization::kTaubin;
 };
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -44,6 +45,20 @@ struct GridMesh {
   double sigma_m = 0.0;
   /// Noise of the vertices themselves (sigma_m times the smoothing's noise_scale), metres.
   double vertex_sigma_m = 0.0;
+  /// Range-dependent sensors: per vertex, the averaged image's noise at that pixel, metres
+  /// (RangeImage::sigma_px); empty = sigma_m everywhere.
+  std::vector<float> sigma_px;
+
+  /// Noise of vertex i's averaged range, metres.
+  [[nodiscard]] double sigmaAt(std::size_t i) const {
+    return sigma_px.size() == size() && std::isfinite(sigma_px[i]) ? sigma_px[i] : sigma_m;
+  }
+  /// Least-squares weight of vertex i, (sigma_m / sigmaAt(i))^2: weighted fit errors are in
+  /// units of sigma_m^2 everywhere in the image, so one threshold serves near and far points.
+  [[nodiscard]] double weight(std::size_t i) const {
+    const double s = sigmaAt(i);
+    return s > 0.0 ? (sigma_m * sigma_m) / (s * s) : 1.0;
+  }
 
   [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * height; }
   [[nodiscard]] std::size_t index(int row, int col) const {

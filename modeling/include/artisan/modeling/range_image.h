@@ -53,6 +53,9 @@ struct RangeImage {
   /// Noise of these ranges relative to the averaged image's (smoothRange sets it to the median
   /// over pixels of the filter's standard-deviation gain; 1 before smoothing).
   double noise_scale = 1.0;
+  /// Optional per-pixel noise of the averaged ranges, metres (range-dependent sensors); empty
+  /// = uniform, the sigma_m passed to each stage. Set by reconstruct from the NoiseEstimate.
+  std::vector<float> sigma_px;
 
   [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * height; }
   [[nodiscard]] std::size_t index(int row, int col) const {
@@ -83,23 +86,57 @@ struct TemporalAveragingParams {
 RangeImage averageFrames(const std::vector<OrganizedScan>& frames_same_pose, const PixelRect& roi,
                          const TemporalAveragingParams& params);
 
-/// Robust noise estimate of a range image.
+/// Robust, range-dependent noise estimate of a range image.
+///
+/// Each sample is a local quadratic fit r = a + b dr + c dc + d dr^2 + e dr dc + f dc^2 in range
+/// space over a (2k+1)^2 pixel window (same-surface pixels only, at least 80% of the window):
+/// its residual variance RSS / (n - 6) estimates sigma^2 (the quadratic terms absorb the
+/// curvature of pipes a few pixels wide, which a plane fit would take for noise). Edges,
+/// mixed pixels and strong curvature are a minority and fall in the upper tail, so each range
+/// band takes the median of its samples (divided by the median of chi^2_dof / dof). Unlike
+/// second differences of three pixels, a window of 25 pixels almost always straddles a
+/// quantisation step of a stereo/Kinect disparity, so quantised sensors get their real,
+/// non-zero noise. Noise that grows with range (disparity sensors: sigma ~ range^2) is
+/// captured by the bands (equal-count quantiles of the range); sigmaAt interpolates.
 struct NoiseEstimate {
-  /// Range noise sigma per pixel of the averaged image, metres: 68.3% quantile of
-  /// |r[i-1] - 2 r[i] + r[i+1]| / sqrt(6) along rows and columns (edges and curvature are a
-  /// minority and fall in the tail). Never below `min_sigma_m` of the params.
+  /// The typical sigma of the image: the median over valid pixels of sigmaAt(range), metres,
+  /// of the averaged image. Never below `min_sigma_m` of the params.
   double sigma_m = 0.0;
-  /// Number of second differences used.
+  /// Number of window fits used.
   std::size_t samples = 0;
+  /// The pixel-to-pixel (white) part alone: the median of the small quadratic windows, metres.
+  double white_sigma_m = 0.0;
+  /// Per range band (ascending range): the band's median range and its sigma, metres.
+  std::vector<double> band_range_m;
+  std::vector<double> band_sigma_m;
+  /// Sigma at a range: linear interpolation between band centres, constant beyond the ends;
+  /// sigma_m when there are no bands.
+  [[nodiscard]] double sigmaAt(double range_m) const;
 };
 
 struct NoiseEstimationParams {
-  /// Floor on the estimate, metres (> 0): quantised sensors (Kinect disparity) can make most
-  /// second differences exactly zero. Default 0.5 mm.
-  double min_sigma_m = 0.5e-3;
+  /// Floor on the estimate, metres (> 0). Default 0.2 mm (well below any real sensor here).
+  double min_sigma_m = 0.2e-3;
+  /// Half-width of the fit window, pixels, 2..3. Default 2 (5x5: 19 degrees of freedom).
+  int window_radius_px = 2;
+  /// Fit a window at every `stride_px`-th pixel in rows and columns (windows overlap anyway).
+  /// Range 1..4. Default 2.
+  int stride_px = 2;
+  /// Half-width of the plane-fit windows that measure spatially correlated noise (stereo and
+  /// Kinect waviness over several pixels), pixels; each band's sigma is the larger of the two
+  /// estimates. 0 disables. Range 0 or window_radius_px..8. Default 4 (9x9): white noise gives
+  /// the same sigma at both scales, and pipes narrower than the window fail its 80% coverage.
+  int correlation_window_px = 4;
+  /// At most this many range bands, range 1..32. Default 8.
+  int max_bands = 8;
+  /// ... each with at least this many window fits (fewer bands otherwise). Range >= 10.
+  std::size_t min_samples_per_band = 400;
 };
 
 NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationParams& params);
+
+/// Fills image.sigma_px from `noise` (sigmaAt of each valid pixel's range).
+void setPixelSigma(RangeImage& image, const NoiseEstimate& noise);
 
 /// Discontinuity-preserving spatial smoothing in range space.
 struct SpatialSmoothingParams {

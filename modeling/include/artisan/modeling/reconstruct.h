@@ -23,6 +23,10 @@ struct ReconstructionParams {
   /// Range noise sigma of the averaged image, metres. <= 0 (default): estimated from the data
   /// (estimateRangeNoise). Set it when the sensor's noise is known.
   double sigma_m = 0.0;
+  /// With an estimated sigma: use the per-range-band noise per pixel (thresholds and least-
+  /// squares weights scale with the local sigma). Default on: disparity sensors' noise grows
+  /// as range^2 and a single sigma over-segments the far field.
+  bool range_dependent_noise = true;
   SpatialSmoothingParams smoothing;
   MeshParams mesh;
   PlanarSegmentationParams planar;
@@ -32,7 +36,8 @@ struct ReconstructionParams {
 
 struct StageTiming {
   std::string stage;
-  double seconds = 0.0;
+  double seconds = 0.0;      ///< wall clock
+  double cpu_seconds = 0.0;  ///< CPU time of the calling thread (the stages are single-threaded)
 };
 
 struct ModelResult {
@@ -45,6 +50,9 @@ struct ModelResult {
   std::vector<int> quadric_labels;
   double sigma_m = 0.0;           ///< noise of the averaged ranges (estimated or given)
   double sigma_smoothed_m = 0.0;  ///< noise after smoothing (the segmentation's unit)
+  /// The noise estimate's range bands (empty when sigma was given).
+  std::vector<double> noise_band_range_m;
+  std::vector<double> noise_band_sigma_m;
   std::size_t mesh_vertices = 0;
   std::size_t mesh_edges = 0;
   std::size_t planar_regions = 0;

@@ -37,7 +37,7 @@ struct PlanarSegmentationParams {
 struct PlanarRegion {
   PlaneMoments moments;   ///< of the region's points, metres in F
   PlaneFit plane;         ///< normal towards the sensor
-  double rms_m = 0.0;     ///< RMS orthogonal distance of the points to the plane
+  double rms_m = 0.0;     ///< weighted (GridMesh::weight) RMS distance of the points to the plane
   std::size_t count = 0;  ///< points
 };
 
