@@ -52,7 +52,7 @@ TEST(HostileCli, ModelRoiOutsideTheImageIsAClearError) {
   writePcd(dir / "wall.pcd", wallScan(32, 0.01, 7));
   const fs::path out = dir / "out";
   fs::create_directories(out);
-  for (const std::string& roi :
+  for (const char* roi :
        {"0,0,33,32", "40,40,50,50", "-1,0,10,10", "5,5,5,9", "a,b,c,d", "0,0,10"}) {
     SCOPED_TRACE(roi);
     const CliResult r = runCli("model " + (dir / "wall.pcd").string() + " --roi " + roi + " -o " +

@@ -39,7 +39,7 @@ TEST(HostilePlan, UnreachableGoalIsNoSolutionWithAReasonWithinTheTimeLimit) {
   const twin::CollisionWorld world = wallWorld();
   planning::PlannerParams params;
   params.timeout_s = 0.5;
-  for (const std::string& planner : {"RRTConnect", "PRM"}) {
+  for (const char* planner : {"RRTConnect", "PRM"}) {
     SCOPED_TRACE(planner);
     params.planner = planner;
     const auto t0 = std::chrono::steady_clock::now();
