@@ -249,8 +249,10 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
   return out;
 }
 
+/// Per band, the `q` quantile of the window variances divided by the same quantile of
+/// chi^2_dof / dof (Wilson-Hilferty), so that white Gaussian noise gives sigma at any q.
 NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& image,
-                           const NoiseEstimationParams& params) {
+                           const NoiseEstimationParams& params, double q, double z_q) {
   NoiseEstimate out;
   out.samples = samples.size();
   if (samples.empty()) {
@@ -272,9 +274,10 @@ NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& 
       dof += samples[k].dof;
     }
     dof /= static_cast<double>(hi - lo);
-    // Median of chi^2_k / k (Wilson-Hilferty): (1 - 2 / (9k))^3.
-    const double chi2_median = std::pow(1.0 - 2.0 / (9.0 * dof), 3.0);
-    const double sigma = std::sqrt(quantile(s2, 0.5) / chi2_median);
+    // Quantile q of chi^2_k / k (Wilson-Hilferty): (1 - 2 / (9k) + z_q sqrt(2 / (9k)))^3.
+    const double chi2_q =
+        std::pow(1.0 - 2.0 / (9.0 * dof) + z_q * std::sqrt(2.0 / (9.0 * dof)), 3.0);
+    const double sigma = std::sqrt(quantile(s2, q) / chi2_q);
     out.band_range_m.push_back(samples[(lo + hi) / 2].range_m);
     out.band_sigma_m.push_back(std::max(params.min_sigma_m, sigma));
   }
@@ -321,19 +324,23 @@ NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationP
   // Pass 1 gates neighbours on geometry alone; pass 2 adds 3 sigma of the first estimate, so
   // noisy pixels of one surface are not mistaken for edges (which would bias sigma low).
   const int rad = params.window_radius_px;
-  const NoiseEstimate first =
-      bandEstimate(windowFits(image, rad, params.stride_px, true, nullptr), image, params);
+  const NoiseEstimate first = bandEstimate(windowFits(image, rad, params.stride_px, true, nullptr),
+                                           image, params, 0.5, 0.0);
   NoiseEstimate white =
-      bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image, params);
+      bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image, params, 0.5, 0.0);
   white.white_sigma_m = white.sigma_m;
   if (params.correlation_window_px <= 0) return white;
   // Spatially correlated noise (stereo matching windows, Kinect disparity smoothing): the
   // waviness a region's plane sees is larger than the pixel-to-pixel noise. Plane fits over a
   // wider window measure it; each band takes the larger of the two.
   const int wide = params.correlation_window_px;
+  // The wide windows meet more structure (small steps within the same-surface gate, pipes,
+  // gratings) than the small ones: their lower quartile, not their median, so that a cluttered
+  // scene's structure does not pass for noise while a stereo surface's waviness (present in
+  // every window) still does.
   const NoiseEstimate correlated =
       bandEstimate(windowFits(image, wide, std::max(params.stride_px, wide / 2 + 1), false, &white),
-                   image, params);
+                   image, params, 0.25, -0.6745);
   if (correlated.samples < params.min_samples_per_band) return white;
   for (std::size_t b = 0; b < white.band_range_m.size(); ++b) {
     white.band_sigma_m[b] =
