@@ -17,23 +17,16 @@
 #include <variant>
 
 #include "artisan/common/error.h"
+#include "artisan/twin/solids.h"
+#include "internal/planar_geometry.h"
 
 namespace artisan::twin {
 
 namespace internal {
 namespace {
 
-// A unit vector must have norm 1 within this (world files store 6+ significant digits).
-constexpr double kUnitTol = 1e-6;
 // Below this a capsule's segment is treated as a point (a sphere), metres.
 constexpr double kPointSegment_m = 1e-9;
-
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
-
-// A frame whose z axis is the unit vector `z_W`.
-Eigen::Matrix3d frameWithZ(const Eigen::Vector3d& z_W) {
-  return Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), z_W).toRotationMatrix();
-}
 
 // Index + 1 of the obstacle is kept in the FCL object's user data; query objects have none.
 void* tagOf(std::size_t index) {
@@ -43,63 +36,6 @@ std::size_t indexOf(const fcl::CollisionObjectd* object) {
   return static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(object->getUserData())) - 1;
 }
 bool isObstacle(const fcl::CollisionObjectd* object) { return object->getUserData() != nullptr; }
-
-// Convex hull of 2-D points (Andrew's monotone chain), counter-clockwise, no collinear points.
-std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> points) {
-  std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (points.size() < 3) return points;
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> hull(2 * points.size());
-  std::size_t k = 0;
-  for (const auto& p : points) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
-struct Rectangle2 {
-  Eigen::Vector2d center = Eigen::Vector2d::Zero();
-  Eigen::Vector2d axis_u = Eigen::Vector2d::UnitX();  // unit; the other axis is its left normal
-  Eigen::Vector2d size = Eigen::Vector2d::Zero();     // full sizes along axis_u, its normal
-};
-
-// Minimum-area enclosing rectangle of a convex polygon: one side is collinear with a hull edge
-// (Freeman and Shapira 1975), so trying every edge direction is exact.
-Rectangle2 minimumAreaRectangle(const std::vector<Eigen::Vector2d>& hull) {
-  Rectangle2 best;
-  double best_area = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < hull.size(); ++i) {
-    const Eigen::Vector2d edge = hull[(i + 1) % hull.size()] - hull[i];
-    if (edge.norm() == 0.0) continue;
-    const Eigen::Vector2d u = edge.normalized();
-    const Eigen::Vector2d v(-u.y(), u.x());
-    double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
-    for (const auto& p : hull) {
-      u0 = std::min(u0, p.dot(u));
-      u1 = std::max(u1, p.dot(u));
-      v0 = std::min(v0, p.dot(v));
-      v1 = std::max(v1, p.dot(v));
-    }
-    const double area = (u1 - u0) * (v1 - v0);
-    if (area < best_area) {
-      best_area = area;
-      best.axis_u = u;
-      best.size = {u1 - u0, v1 - v0};
-      best.center = 0.5 * (u0 + u1) * u + 0.5 * (v0 + v1) * v;
-    }
-  }
-  return best;
-}
 
 fcl::Transform3d toFcl(const Eigen::Matrix3d& R_WO, const Eigen::Vector3d& p_WO) {
   fcl::Transform3d X = fcl::Transform3d::Identity();
@@ -134,7 +70,7 @@ std::unique_ptr<fcl::CollisionObjectd> capsuleObject(const Capsule& capsule) {
 }
 
 void validateCapsule(const Capsule& capsule, std::size_t index) {
-  ARTISAN_THROW_UNLESS(finite(capsule.p_A_W) && finite(capsule.p_B_W) &&
+  ARTISAN_THROW_UNLESS(capsule.p_A_W.allFinite() && capsule.p_B_W.allFinite() &&
                            std::isfinite(capsule.radius_m) && capsule.radius_m >= 0.0,
                        "collision query: capsule ", index, " is not finite or has radius < 0 (",
                        capsule.radius_m, " m)");
@@ -258,81 +194,35 @@ CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorld
   ARTISAN_THROW_UNLESS(std::isfinite(params.plane_thickness_m) && params.plane_thickness_m > 0.0,
                        "collision world: plane_thickness_m must be > 0, got ",
                        params.plane_thickness_m);
-  const double margin_m = params.safety_margin_m;
 
+  // The obstacles are exactly the solids every export describes (twin/solids.h).
+  SolidParams solid_params;
+  solid_params.plane_thickness_m = params.plane_thickness_m;
+  solid_params.inflation_m = params.safety_margin_m;
+  solid_params.radius_sigma_factor = params.radius_sigma_factor;
+  solid_params.include_accepted = params.include_accepted;
+  solid_params.include_candidates = params.include_candidates;
+  solid_params.include_rejected = params.include_rejected;
   CollisionWorld result;
   CollisionWorld::Impl& impl = *result.impl_;
+  for (const Solid& solid : worldSolids(world, solid_params)) {
+    const Eigen::Matrix4d X_WO = internal::toMatrix(solid.X_WG.linear(), solid.X_WG.translation());
+    if (solid.kind == Solid::Kind::kCylinder) {
+      ObstacleInfo info{solid.id,
+                        ObstacleKind::kCylinder,
+                        X_WO,
+                        {solid.radius_m, solid.radius_m, solid.length_m}};
+      impl.add(std::move(info), std::make_shared<fcl::Cylinderd>(solid.radius_m, solid.length_m));
+    } else {
+      ObstacleInfo info{solid.id, ObstacleKind::kPlaneBox, X_WO, solid.box_size_m};
+      impl.add(std::move(info), std::make_shared<fcl::Boxd>(solid.box_size_m));
+    }
+  }
   for (const WorldPrimitive& entry : world.primitives) {
     const bool wanted = (entry.status == Status::kAccepted && params.include_accepted) ||
                         (entry.status == Status::kCandidate && params.include_candidates) ||
                         (entry.status == Status::kRejected && params.include_rejected);
-    if (!wanted) continue;
-    const modeling::Primitive& primitive = entry.primitive;
-    const std::string& id = primitive.id;
-
-    if (const auto* cylinder = std::get_if<modeling::CylinderPrimitive>(&primitive.shape)) {
-      const Eigen::Vector3d& d_W = cylinder->axis_direction_F;
-      ARTISAN_THROW_UNLESS(internal::finite(cylinder->axis_point_F) && internal::finite(d_W),
-                           "collision world: cylinder ", id, " has a non-finite axis");
-      ARTISAN_THROW_UNLESS(std::abs(d_W.norm() - 1.0) < internal::kUnitTol,
-                           "collision world: ", "cylinder ", id,
-                           " axis direction is not unit (norm ", d_W.norm(), ")");
-      ARTISAN_THROW_UNLESS(std::isfinite(cylinder->radius_m) && cylinder->radius_m > 0.0,
-                           "collision world: cylinder ", id, " radius must be > 0, got ",
-                           cylinder->radius_m);
-      ARTISAN_THROW_UNLESS(std::isfinite(cylinder->extent_min_m) &&
-                               std::isfinite(cylinder->extent_max_m) &&
-                               cylinder->extent_max_m > cylinder->extent_min_m,
-                           "collision world: cylinder ", id, " has an empty extent [",
-                           cylinder->extent_min_m, ", ", cylinder->extent_max_m, "]");
-      const double sigma_m =
-          std::isfinite(primitive.sigma_radius_m) ? primitive.sigma_radius_m : 0.0;
-      const double radius_m = cylinder->radius_m + margin_m + params.radius_sigma_factor * sigma_m;
-      const double length_m = cylinder->extent_max_m - cylinder->extent_min_m + 2.0 * margin_m;
-      const Eigen::Vector3d p_WO =
-          cylinder->axis_point_F + 0.5 * (cylinder->extent_min_m + cylinder->extent_max_m) * d_W;
-      ObstacleInfo info{id,
-                        ObstacleKind::kCylinder,
-                        internal::toMatrix(internal::frameWithZ(d_W), p_WO),
-                        {radius_m, radius_m, length_m}};
-      impl.add(std::move(info), std::make_shared<fcl::Cylinderd>(radius_m, length_m));
-    } else if (const auto* plane = std::get_if<modeling::PlanePrimitive>(&primitive.shape)) {
-      const Eigen::Vector3d& n_W = plane->normal_F;
-      ARTISAN_THROW_UNLESS(internal::finite(n_W) && std::isfinite(plane->offset_m),
-                           "collision world: plane ", id, " has a non-finite normal or offset");
-      ARTISAN_THROW_UNLESS(std::abs(n_W.norm() - 1.0) < internal::kUnitTol,
-                           "collision world: ", "plane ", id, " normal is not unit (norm ",
-                           n_W.norm(), ")");
-      ARTISAN_THROW_UNLESS(plane->boundary_F.size() >= 3, "collision world: plane ", id,
-                           " needs a boundary of >= 3 points to be bounded, got ",
-                           plane->boundary_F.size());
-      // In-plane basis (u, v, n), right-handed.
-      const Eigen::Matrix3d R_WP = internal::frameWithZ(n_W);
-      const Eigen::Vector3d u_W = R_WP.col(0), v_W = R_WP.col(1);
-      std::vector<Eigen::Vector2d> points;
-      points.reserve(plane->boundary_F.size());
-      for (const auto& p_W : plane->boundary_F) {
-        ARTISAN_THROW_UNLESS(internal::finite(p_W), "collision world: plane ", id,
-                             " has a non-finite boundary point");
-        points.emplace_back(p_W.dot(u_W), p_W.dot(v_W));
-      }
-      const auto hull = internal::convexHull(std::move(points));
-      ARTISAN_THROW_UNLESS(hull.size() >= 3, "collision world: plane ", id,
-                           " boundary is degenerate (collinear points)");
-      const internal::Rectangle2 rect = internal::minimumAreaRectangle(hull);
-      const Eigen::Vector3d x_W = rect.axis_u.x() * u_W + rect.axis_u.y() * v_W;
-      Eigen::Matrix3d R_WO;
-      R_WO << x_W, n_W.cross(x_W), n_W;
-      // Front face at n.x = d + margin, back face at n.x = d - thickness.
-      const double depth_m = params.plane_thickness_m + margin_m;
-      const Eigen::Vector3d p_WO =
-          rect.center.x() * u_W + rect.center.y() * v_W +
-          (plane->offset_m + 0.5 * (margin_m - params.plane_thickness_m)) * n_W;
-      const Eigen::Vector3d size_m(rect.size.x() + 2.0 * margin_m, rect.size.y() + 2.0 * margin_m,
-                                   depth_m);
-      ObstacleInfo info{id, ObstacleKind::kPlaneBox, internal::toMatrix(R_WO, p_WO), size_m};
-      impl.add(std::move(info), std::make_shared<fcl::Boxd>(size_m));
-    } else {
+    if (wanted && std::holds_alternative<modeling::QuadricPrimitive>(entry.primitive.shape)) {
       ++impl.skipped_quadrics;
     }
   }

@@ -1,107 +1,97 @@
 #include "artisan/twin/solids.h"
 
-#include <Eigen/Eigenvalues>
-#include <algorithm>
 #include <cmath>
-#include <limits>
-#include <optional>
 
 #include "artisan/common/error.h"
+#include "internal/planar_geometry.h"
 
 namespace artisan::twin {
 namespace {
 
-/// A frame whose z axis is `z` (unit).
-Eigen::Matrix3d frameWithZ(const Eigen::Vector3d& z) {
-  const Eigen::Vector3d helper =
-      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  const Eigen::Vector3d x = helper.cross(z).normalized();
-  Eigen::Matrix3d R;
-  R.col(0) = x;
-  R.col(1) = z.cross(x);
-  R.col(2) = z;
-  return R;
-}
+// A unit vector must have norm 1 within this (world files store 6+ significant digits).
+constexpr double kUnitTol = 1e-6;
 
-std::optional<Solid> planeSolid(const std::string& id, const modeling::PlanePrimitive& plane,
-                                const SolidParams& params) {
-  if (plane.boundary_F.size() < 3) return std::nullopt;
-  const Eigen::Vector3d n = plane.normal_F.normalized();
-  // In-plane axes from the principal directions of the outline: a rectangle aligned with the
-  // patch's long side bounds it more tightly than an arbitrary one.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : plane.boundary_F) centroid += p;
-  centroid /= static_cast<double>(plane.boundary_F.size());
-  centroid -= n * (n.dot(centroid) - plane.offset_m);  // onto the plane
-  const Eigen::Matrix3d R0 = frameWithZ(n);
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (const auto& p : plane.boundary_F) {
-    const Eigen::Vector2d uv((p - centroid).dot(R0.col(0)), (p - centroid).dot(R0.col(1)));
-    scatter += uv * uv.transpose();
+Solid planeSolid(const std::string& id, const modeling::PlanePrimitive& plane,
+                 const SolidParams& params) {
+  const Eigen::Vector3d& n_W = plane.normal_F;
+  ARTISAN_THROW_UNLESS(n_W.allFinite() && std::isfinite(plane.offset_m), "plane ", id,
+                       " has a non-finite normal or offset");
+  ARTISAN_THROW_UNLESS(std::abs(n_W.norm() - 1.0) < kUnitTol, "plane ", id,
+                       " normal is not unit (norm ", n_W.norm(), ")");
+  ARTISAN_THROW_UNLESS(plane.boundary_F.size() >= 3, "plane ", id,
+                       " needs a boundary of >= 3 points to be bounded, got ",
+                       plane.boundary_F.size());
+  // In-plane basis (u, v, n), right-handed.
+  const Eigen::Matrix3d R_WP = internal::frameWithZ(n_W);
+  const Eigen::Vector3d u_W = R_WP.col(0), v_W = R_WP.col(1);
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(plane.boundary_F.size());
+  for (const auto& p_W : plane.boundary_F) {
+    ARTISAN_THROW_UNLESS(p_W.allFinite(), "plane ", id, " has a non-finite boundary point");
+    points.emplace_back(p_W.dot(u_W), p_W.dot(v_W));
   }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(scatter);
-  const Eigen::Vector2d major = eig.eigenvectors().col(1);
-  Eigen::Matrix3d R;
-  R.col(0) = (R0.col(0) * major.x() + R0.col(1) * major.y()).normalized();
-  R.col(2) = n;
-  R.col(1) = n.cross(R.col(0));
-  double u_min = std::numeric_limits<double>::infinity(), u_max = -u_min;
-  double v_min = u_min, v_max = -u_min;
-  for (const auto& p : plane.boundary_F) {
-    const double u = (p - centroid).dot(R.col(0));
-    const double v = (p - centroid).dot(R.col(1));
-    u_min = std::min(u_min, u), u_max = std::max(u_max, u);
-    v_min = std::min(v_min, v), v_max = std::max(v_max, v);
-  }
-  const double width = u_max - u_min, height = v_max - v_min;
-  if (!(width > 1e-6 && height > 1e-6)) return std::nullopt;
+  const auto hull = internal::convexHull(std::move(points));
+  ARTISAN_THROW_UNLESS(hull.size() >= 3, "plane ", id, " boundary is degenerate (collinear points)");
+  const internal::Rectangle2 rect = internal::minimumAreaRectangle(hull);
+  const Eigen::Vector3d x_W = rect.axis_u.x() * u_W + rect.axis_u.y() * v_W;
+  const double margin_m = params.inflation_m;
   Solid solid;
   solid.kind = Solid::Kind::kBox;
   solid.id = id;
-  const double inflate = params.inflation_m;
-  solid.box_size_m = {width + 2 * inflate, height + 2 * inflate,
-                      params.plane_thickness_m + 2 * inflate};
-  const Eigen::Vector3d centre = centroid + R.col(0) * (0.5 * (u_min + u_max)) +
-                                 R.col(1) * (0.5 * (v_min + v_max)) -
-                                 n * (0.5 * params.plane_thickness_m);
-  solid.X_WG.linear() = R;
-  solid.X_WG.translation() = centre;
+  solid.X_WG.linear() << x_W, n_W.cross(x_W), n_W;
+  // Front face at n.x = d + margin, back face at n.x = d - thickness.
+  solid.X_WG.translation() = rect.center.x() * u_W + rect.center.y() * v_W +
+                             (plane.offset_m + 0.5 * (margin_m - params.plane_thickness_m)) * n_W;
+  solid.box_size_m = {rect.size.x() + 2.0 * margin_m, rect.size.y() + 2.0 * margin_m,
+                      params.plane_thickness_m + margin_m};
   return solid;
 }
 
-std::optional<Solid> cylinderSolid(const std::string& id, const modeling::CylinderPrimitive& cyl,
-                                   const SolidParams& params) {
-  const double length = cyl.extent_max_m - cyl.extent_min_m;
-  if (!(length > 1e-6 && cyl.radius_m > 0)) return std::nullopt;
+Solid cylinderSolid(const modeling::Primitive& primitive, const modeling::CylinderPrimitive& cyl,
+                    const SolidParams& params) {
+  const std::string& id = primitive.id;
+  const Eigen::Vector3d& d_W = cyl.axis_direction_F;
+  ARTISAN_THROW_UNLESS(cyl.axis_point_F.allFinite() && d_W.allFinite(), "cylinder ", id,
+                       " has a non-finite axis");
+  ARTISAN_THROW_UNLESS(std::abs(d_W.norm() - 1.0) < kUnitTol, "cylinder ", id,
+                       " axis direction is not unit (norm ", d_W.norm(), ")");
+  ARTISAN_THROW_UNLESS(std::isfinite(cyl.radius_m) && cyl.radius_m > 0.0, "cylinder ", id,
+                       " radius must be > 0, got ", cyl.radius_m);
+  ARTISAN_THROW_UNLESS(std::isfinite(cyl.extent_min_m) && std::isfinite(cyl.extent_max_m) &&
+                           cyl.extent_max_m > cyl.extent_min_m,
+                       "cylinder ", id, " has an empty extent [", cyl.extent_min_m, ", ",
+                       cyl.extent_max_m, "]");
+  const double sigma_m = std::isfinite(primitive.sigma_radius_m) ? primitive.sigma_radius_m : 0.0;
   Solid solid;
   solid.kind = Solid::Kind::kCylinder;
   solid.id = id;
-  solid.radius_m = cyl.radius_m + params.inflation_m;
-  solid.length_m = length + 2 * params.inflation_m;
-  const Eigen::Vector3d d = cyl.axis_direction_F.normalized();
-  solid.X_WG.linear() = frameWithZ(d);
-  solid.X_WG.translation() = cyl.axis_point_F + d * (0.5 * (cyl.extent_min_m + cyl.extent_max_m));
+  solid.radius_m = cyl.radius_m + params.inflation_m + params.radius_sigma_factor * sigma_m;
+  solid.length_m = cyl.extent_max_m - cyl.extent_min_m + 2.0 * params.inflation_m;
+  solid.X_WG.linear() = internal::frameWithZ(d_W);
+  solid.X_WG.translation() = cyl.axis_point_F + 0.5 * (cyl.extent_min_m + cyl.extent_max_m) * d_W;
   return solid;
 }
 
 }  // namespace
 
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params) {
-  ARTISAN_THROW_UNLESS(params.plane_thickness_m > 0 && std::isfinite(params.plane_thickness_m),
+  ARTISAN_THROW_UNLESS(std::isfinite(params.plane_thickness_m) && params.plane_thickness_m > 0,
                        "plane_thickness_m must be > 0, got ", params.plane_thickness_m);
-  ARTISAN_THROW_UNLESS(params.inflation_m >= 0 && std::isfinite(params.inflation_m),
+  ARTISAN_THROW_UNLESS(std::isfinite(params.inflation_m) && params.inflation_m >= 0,
                        "inflation_m must be >= 0, got ", params.inflation_m);
+  ARTISAN_THROW_UNLESS(std::isfinite(params.radius_sigma_factor) && params.radius_sigma_factor >= 0,
+                       "radius_sigma_factor must be >= 0, got ", params.radius_sigma_factor);
   std::vector<Solid> solids;
   for (const auto& wp : world.primitives) {
-    if (wp.status == Status::kRejected) continue;
-    if (wp.status == Status::kCandidate && !params.include_candidates) continue;
-    std::optional<Solid> solid;
+    const bool wanted = (wp.status == Status::kAccepted && params.include_accepted) ||
+                        (wp.status == Status::kCandidate && params.include_candidates) ||
+                        (wp.status == Status::kRejected && params.include_rejected);
+    if (!wanted) continue;
     if (const auto* plane = std::get_if<modeling::PlanePrimitive>(&wp.primitive.shape)) {
-      solid = planeSolid(wp.primitive.id, *plane, params);
+      solids.push_back(planeSolid(wp.primitive.id, *plane, params));
     } else if (const auto* cyl = std::get_if<modeling::CylinderPrimitive>(&wp.primitive.shape)) {
-      solid = cylinderSolid(wp.primitive.id, *cyl, params);
+      solids.push_back(cylinderSolid(wp.primitive, *cyl, params));
     }
-    if (solid) solids.push_back(*solid);
   }
   return solids;
 }

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// Solid shapes for the world model's primitives: what collision worlds, physics worlds,
-/// exporters and renders all share. A plane becomes a thin box over the rectangle that bounds
-/// its outline; a cylinder becomes a capped cylinder over its extent.
+/// Solid shapes for the world model's primitives: the one conversion that collision worlds,
+/// physics worlds, exporters and renders all share, so they all describe the same obstacles.
+/// A plane becomes a slab over the minimum-area rectangle enclosing its outline; a cylinder
+/// becomes a capped cylinder over its extent.
 
 #include <Eigen/Geometry>
 #include <string>
@@ -16,10 +17,15 @@ struct SolidParams {
   /// Thickness given to planar patches, metres (> 0). The slab lies behind the observed
   /// surface (away from the sensor, along -normal), so the visible face stays where it was seen.
   double plane_thickness_m = 0.02;
-  /// Added to every radius and to each side of a plane slab, metres (>= 0).
+  /// Safety margin, metres (>= 0): added to every radius, to both ends of a cylinder, to each
+  /// side of a plane's rectangle and in front of its observed face.
   double inflation_m = 0.0;
-  /// Include primitives whose status is candidate (accepted are always in, rejected never).
+  /// Cylinders grow by this many sigmas of their fitted radius (>= 0; 0 when sigma is unknown).
+  double radius_sigma_factor = 0.0;
+  /// Which statuses become solids.
+  bool include_accepted = true;
   bool include_candidates = true;
+  bool include_rejected = false;
 };
 
 /// A box or capped cylinder in frame W. Geometry frame G: box centred at G with edges along G's
@@ -34,8 +40,10 @@ struct Solid {
   double length_m = 0.0;                                 ///< kCylinder
 };
 
-/// The solids of a world model. Planes without a usable outline (fewer than 3 boundary points
-/// or zero area) and quadric patches are skipped (they have no solid form).
+/// The solids of a world model, in primitive order. Quadric patches have no solid form and are
+/// skipped. Throws artisan::Error naming the primitive for geometry no solid can be made of:
+/// non-finite values, a non-unit axis or normal, a cylinder with radius <= 0 or an empty
+/// extent, a plane with fewer than 3 boundary points or a collinear boundary.
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params = {});
 
 }  // namespace artisan::twin
