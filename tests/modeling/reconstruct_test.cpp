@@ -151,6 +151,13 @@ TEST(Reconstruct, TJointGivesTwoCylinders) {
   const auto frames = testing::scanFrames(scene, smallScanner(0.02), kPaperFrames, 13);
   const ModelResult r = reconstruct(frames, {});
   const auto cyl = cylinders(r);
+  // Diagnostics: what the chain saw and why candidates were turned down.
+  std::printf("T-joint: sigma %.4f m, %zu planar, %zu quadric regions\n", r.sigma_m,
+              r.planar_regions, r.quadric_regions);
+  for (const auto& rej : r.rejected) {
+    std::printf("  rejected region %d (%zu points) as %s: %s\n", rej.region, rej.point_count,
+                rej.kind.c_str(), rej.reason.c_str());
+  }
   ASSERT_EQ(cyl.size(), 2u);
   int horizontal = 0;
   int vertical = 0;
