@@ -18,6 +18,7 @@
 #include "artisan/twin/world_model.h"
 #include "cli_util.h"
 #include "command.h"
+#include "model_views.h"
 
 namespace artisan::cli {
 namespace {
@@ -58,6 +59,7 @@ void runModel(const ModelOptions& o) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
       ARTISAN_THROW_UNLESS(x == std::floor(x), "--roi: pixel indices must be integers, got ", x);
+      ARTISAN_THROW_UNLESS(std::abs(x) <= 1e6, "--roi: pixel index ", x, " is out of range");
     }
     params.roi.row_begin = static_cast<int>(v[0]);
     params.roi.col_begin = static_cast<int>(v[1]);
@@ -65,6 +67,20 @@ void runModel(const ModelOptions& o) {
     params.roi.col_end = static_cast<int>(v[3]);
   }
   params.sigma_m = o.sigma_m;
+  // Frames from several sensor poses are several views: each pose's frames are averaged and
+  // modelled, then the views are fused into one world model (modeling/fusion.h).
+  if (groupByViewpoint(frames).size() > 1) {
+    ARTISAN_THROW_UNLESS(o.segmentation.empty() && o.debug_dir.empty(),
+                         "--segmentation and --debug-dir need frames of one pose (got several "
+                         "viewpoints)");
+    MultiViewSummary summary;
+    const twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
+    twin::saveWorld(world, o.output);
+    std::printf("%zu views fused into %zu primitives; wrote %s\n", summary.views,
+                world.primitives.size(), o.output.c_str());
+    for (const std::string& note : summary.notes) std::printf("  %s\n", note.c_str());
+    return;
+  }
   const modeling::ModelResult result = modeling::reconstruct(frames, params);
 
   twin::WorldModel world;
@@ -152,9 +168,11 @@ void runModel(const ModelOptions& o) {
 
 void addModelCommand(CLI::App& app) {
   auto options = std::make_shared<ModelOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "model", "Reconstruct planes and cylinders from scan frames of one pose (PCD files)");
-  cmd->add_option("scans", options->scans, "Organized PCD frames from one sensor pose")
+  CLI::App* cmd = app.add_subcommand("model",
+                                     "Reconstruct planes and cylinders from PCD scan frames: "
+                                     "frames of one pose are averaged; several poses are fused");
+  cmd->add_option("scans", options->scans,
+                  "Organized PCD frames (same VIEWPOINT = one sequence; different = views to fuse)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--roi", options->roi,

@@ -31,8 +31,15 @@ int main(int argc, char** argv) {
   for (const auto& command : registry) command.add(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    // A subcommand's expected negative outcome (plan: no path, check: collides): it has
+    // printed its result; only the exit code is left to give.
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // Bad command-line values are bad input like any other: one line, exit 1.
+    std::fprintf(stderr, "artisan: error: %s (see --help)\n", e.what());
+    return 1;
   } catch (const artisan::Error& e) {
     std::fprintf(stderr, "artisan: error: %s\n", e.what());
     return 1;

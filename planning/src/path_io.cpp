@@ -1,6 +1,7 @@
 #include "artisan/planning/path_io.h"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -74,15 +75,22 @@ Path pathFromJson(const std::string& text, const std::string& origin) {
     in = json::parse(text);
   } catch (const json::parse_error& e) {
     ARTISAN_THROW(origin, ": not valid JSON (", e.what(), ")");
+  } catch (const json::exception& e) {  // e.g. a number that overflows a double
+    ARTISAN_THROW(origin, ": unreadable JSON value (", e.what(), ")");
   }
   ARTISAN_THROW_UNLESS(in.is_object(), origin, ": a path file must be a JSON object");
   const json& format = member(in, "format", origin);
   ARTISAN_THROW_UNLESS(format.is_string() && format.get<std::string>() == "artisan-path", origin,
                        ": \"format\" must be \"artisan-path\", got ", format.dump());
   const json& version = member(in, "version", origin);
-  ARTISAN_THROW_UNLESS(version.is_number_integer() && version.get<int>() == Path::kFormatVersion,
-                       origin, ": unsupported version ", version.dump(), " (this build reads ",
-                       Path::kFormatVersion, ")");
+  // Compared as 64-bit: a get<int>() would wrap 4294967297 to 1.
+  const bool version_ok =
+      version.is_number_unsigned()
+          ? version.get<std::uint64_t>() == static_cast<std::uint64_t>(Path::kFormatVersion)
+          : version.is_number_integer() && version.get<std::int64_t>() == Path::kFormatVersion;
+  ARTISAN_THROW_UNLESS(version_ok, origin, ": unsupported version ",
+                       version.is_number() ? version.dump() : std::string("(not a number)"),
+                       " (this build reads ", Path::kFormatVersion, ")");
   Path path;
   const json& robot = member(in, "robot", origin);
   ARTISAN_THROW_UNLESS(robot.is_string(), origin, ": \"robot\" must be a string");

@@ -66,11 +66,9 @@ TEST(HostileCli, ModelRoiOutsideTheImageIsAClearError) {
   }
 }
 
-// BUG (cli/cmd_model.cpp, not this module's to fix): --roi values are checked to be integers
-// but not to fit an int before static_cast<int>, which is undefined behaviour; on x86 1e10
-// becomes INT_MIN, a negative row_end means "to the bottom", and the model runs on the whole
-// image with exit 0. Enable once the CLI range-checks --roi.
-TEST(HostileCli, DISABLED_ModelRoiPastIntIsAnError) {
+// --roi values past any image size are refused before the cast to int (1e10 once became
+// INT_MIN, which means "to the edge", and the model ran on the whole image).
+TEST(HostileCli, ModelRoiPastIntIsAnError) {
   const fs::path dir = scratchDir("cli_roi_big");
   writePcd(dir / "wall.pcd", wallScan(32, 0.01, 7));
   const CliResult r = runCli(

@@ -83,11 +83,9 @@ TEST(HostilePlan, BadConfigurationsAreErrors) {
   }
 }
 
-// BUG (planning/src/path_io.cpp, not this module's to fix): pathFromJson catches only
-// json::parse_error, so a number that overflows a double (json::out_of_range 406) escapes as a
-// non-artisan exception; and the version is compared with get<int>(), so 4294967297 wraps to 1
-// and is accepted as version 1. Enable once path_io does what world_model.cpp does.
-TEST(HostilePath, DISABLED_MalformedPathFilesAreArtisanErrors) {
+// A number that overflows a double (json::out_of_range 406) is an artisan::Error, and a
+// version of 4294967297 is not taken for 1 (it once wrapped through get<int>()).
+TEST(HostilePath, MalformedPathFilesAreArtisanErrors) {
   const std::string overflow = R"({"format":"artisan-path","version":1,"waypoints":[[1e999]]})";
   const std::string wrapped = R"({"format":"artisan-path","version":4294967297,"waypoints":[]})";
   for (const std::string& text : {overflow, wrapped}) {
