@@ -17,6 +17,7 @@
 #include "artisan/common/atomic_file.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/reconstruct.h"
+#include "artisan/modeling/unexplained.h"
 #include "artisan/planning/path_io.h"
 #include "artisan/planning/planner.h"
 #include "artisan/planning/robot_model.h"
@@ -297,7 +298,15 @@ void runDemo(const DemoOptions& o) {
   report["false_cylinders"] = eval.false_cylinders.size();
 
   // 6. Collision world, robot placement, plan, truth check.
-  const twin::CollisionWorld collision = twin::buildCollisionWorld(world, {});
+  // Returns the model does not explain are obstacles too: what the sensor saw is never free.
+  const modeling::UnexplainedPointsParams unexplained_params;
+  const std::vector<Eigen::Vector3d> unexplained =
+      modeling::unexplainedPoints(model, unexplained_params);
+  const twin::CollisionWorld collision =
+      twin::buildCollisionWorld(world, {}, unexplained, unexplained_params.voxel_m);
+  say(o, "  twin:   FCL world of %zu obstacles (%zu unexplained scan returns as %.0f cm spheres)\n",
+      collision.size(), unexplained.size(), 100 * unexplained_params.voxel_m);
+  report["unexplained_points"] = unexplained.size();
   const fs::path robot_path =
       o.robot.empty() ? fs::path(sourceDir()) / "robots" / "artisan_arm.urdf" : fs::path(o.robot);
   planning::RobotModel robot = planning::loadRobot(robot_path);

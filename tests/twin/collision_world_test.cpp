@@ -277,3 +277,27 @@ TEST(CapsuleDistance, SphereAgainstCapsuleMatchesPointSegmentProjection) {
 
 }  // namespace
 }  // namespace artisan::twin
+
+namespace artisan::twin {
+namespace {
+
+TEST(CollisionWorld, UnexplainedScanPointsAreObstacles) {
+  // An empty model, but the sensor saw a surface at (1, 0, 0): a capsule through it collides,
+  // one 20 cm away is clear by 20 - 5 (sphere) - 2 (capsule radius) = 13 cm.
+  const std::vector<Eigen::Vector3d> points = {{1.0, 0.0, 0.0}};
+  const CollisionWorld world = buildCollisionWorld(WorldModel{}, {}, points, 0.05);
+  ASSERT_EQ(world.size(), 1u);
+  EXPECT_EQ(world.obstacles()[0].kind, ObstacleKind::kScanPoint);
+  const std::vector<Capsule> through = {{{1.0, -1.0, 0.0}, {1.0, 1.0, 0.0}, 0.02}};
+  const auto contact = world.firstContact(through);
+  ASSERT_TRUE(contact.has_value());
+  EXPECT_EQ(contact->obstacle_id, "scan-point");
+  const std::vector<Capsule> beside = {{{1.2, -1.0, 0.0}, {1.2, 1.0, 0.0}, 0.02}};
+  EXPECT_FALSE(world.collides(beside));
+  constexpr double kDistanceTol_m = 1e-6;  // sphere-capsule distance is exact in FCL
+  EXPECT_NEAR(world.minimumDistance(beside).distance_m, 0.13, kDistanceTol_m);
+  EXPECT_THROW(buildCollisionWorld(WorldModel{}, {}, points, 0.0), Error);
+}
+
+}  // namespace
+}  // namespace artisan::twin

@@ -185,6 +185,14 @@ DistanceResult CollisionWorld::minimumDistance(std::span<const Capsule> capsules
 }
 
 CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorldParams& params) {
+  return buildCollisionWorld(world, params, {}, 0.0);
+}
+
+CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorldParams& params,
+                                   const std::vector<Eigen::Vector3d>& p_W_points,
+                                   double point_radius_m) {
+  ARTISAN_THROW_UNLESS(p_W_points.empty() || (std::isfinite(point_radius_m) && point_radius_m > 0),
+                       "collision world: point_radius_m must be > 0, got ", point_radius_m);
   ARTISAN_THROW_UNLESS(std::isfinite(params.safety_margin_m) && params.safety_margin_m >= 0.0,
                        "collision world: safety_margin_m must be >= 0, got ",
                        params.safety_margin_m);
@@ -225,6 +233,14 @@ CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorld
     if (wanted && std::holds_alternative<modeling::QuadricPrimitive>(entry.primitive.shape)) {
       ++impl.skipped_quadrics;
     }
+  }
+  const double sphere_radius_m = point_radius_m + params.safety_margin_m;
+  for (const Eigen::Vector3d& p_W : p_W_points) {
+    ARTISAN_THROW_UNLESS(p_W.allFinite(), "collision world: a scan point is not finite");
+    ObstacleInfo info{"scan-point", ObstacleKind::kScanPoint,
+                      internal::toMatrix(Eigen::Matrix3d::Identity(), p_W),
+                      Eigen::Vector3d::Constant(sphere_radius_m)};
+    impl.add(std::move(info), std::make_shared<fcl::Sphered>(sphere_radius_m));
   }
   std::vector<fcl::CollisionObjectd*> raw;
   raw.reserve(impl.objects.size());

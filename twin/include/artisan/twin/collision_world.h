@@ -50,7 +50,7 @@ struct CollisionWorldParams {
   double plane_thickness_m = 0.05;
 };
 
-enum class ObstacleKind { kCylinder, kPlaneBox };
+enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint };
 
 /// One obstacle as built (after inflation), for reports and renders.
 struct ObstacleInfo {
@@ -103,7 +103,8 @@ class CollisionWorld {
 
  private:
   struct Impl;
-  friend CollisionWorld buildCollisionWorld(const WorldModel&, const CollisionWorldParams&);
+  friend CollisionWorld buildCollisionWorld(const WorldModel&, const CollisionWorldParams&,
+                                            const std::vector<Eigen::Vector3d>&, double);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -111,6 +112,13 @@ class CollisionWorld {
 /// artisan::Error naming the primitive on bad geometry (non-unit normal or axis, radius <= 0,
 /// empty extent, plane boundary with < 3 points, NaN) or bad params.
 CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorldParams& params);
+
+/// The same, plus a sphere of `point_radius_m` (> 0, plus the safety margin) around each of
+/// `p_W_points`: scan returns that no primitive explains (modeling/unexplained.h), so that a
+/// surface the sensor saw but the model missed is never free space. Their ids are "scan-point".
+CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorldParams& params,
+                                   const std::vector<Eigen::Vector3d>& p_W_points,
+                                   double point_radius_m);
 
 /// Exact distance between two capsules (segment-segment distance minus radii; negative when
 /// they overlap). Used for self-collision, where FCL is not needed.
