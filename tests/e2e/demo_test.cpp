@@ -102,12 +102,10 @@ TEST(Demo, PlanIsCheckedAgainstTheTruthAndTheCheckCommandAgrees) {
             free ? 0 : 2);
 }
 
-// TARGET NOT MET (issue 5/6): a path planned against the reconstruction should also clear the
-// ground truth. Measured (seed 3, 16 frames, 6 cm): the model misses the testbed's support
-// post-2, the planner routes link_6 through it, and the truth check reports -0.073 m. The check
-// catches it (see the test above); making the plan safe needs the unexplained scan returns in
-// the collision world. Enable when it passes.
-TEST(Demo, DISABLED_TestbedPlanClearsTheTruth) {
+// A path planned against the reconstruction (plus the scan returns it does not explain) also
+// clears the ground truth. Before unexplained returns were obstacles and the arm placement
+// changed, seed 3 routed link_6 through support post-2, which the model missed (-0.073 m).
+TEST(Demo, TestbedPlanClearsTheTruth) {
   const nlohmann::json& report = testbedDemoReport();
   ASSERT_EQ(report["plan"]["status"], "solved");
   EXPECT_TRUE(report["plan"]["truth_collision_free"].get<bool>()) << report["plan"].dump();
