@@ -10,6 +10,7 @@
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
 
+#include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 
 namespace artisan::modeling {
@@ -115,30 +116,6 @@ CylinderFitResult reject(std::string reason) {
   CylinderFitResult r;
   r.reason = std::move(reason);
   return r;
-}
-
-/// Convex hull (Andrew's monotone chain), counter-clockwise.
-std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> hull(2 * p.size());
-  std::size_t k = 0;
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  for (const auto& q : p) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q) <= 0) --k;
-    hull[k++] = q;
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
-    hull[k++] = p[i - 1];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 }  // namespace
@@ -511,7 +488,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       for (const auto& p : pts) uv.emplace_back((p - mean).dot(e1), (p - mean).dot(e2));
       const Eigen::Vector3d on_plane =
           mean - (plane.normal_F.dot(mean) - plane.offset_m) * plane.normal_F;
-      for (const auto& h : convexHull(std::move(uv))) {
+      for (const auto& h : convexHull2d(std::move(uv))) {
         shape.boundary_F.push_back(on_plane + h.x() * e1 + h.y() * e2);
       }
       Primitive prim;

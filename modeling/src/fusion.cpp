@@ -7,6 +7,7 @@
 #include <numeric>
 #include <variant>
 
+#include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 
 namespace artisan::modeling {
@@ -87,29 +88,6 @@ bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionPar
   return ba.intersects(bb);
 }
 
-std::vector<Eigen::Vector2d> convexHull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Eigen::Vector2d> hull(2 * p.size());
-  std::size_t k = 0;
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  for (const auto& q : p) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], q) <= 0) --k;
-    hull[k++] = q;
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
-    hull[k++] = p[i - 1];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
 /// Least-squares plane through `points`, normal on the side of `reference_normal`.
 bool refitPlane(const std::vector<RayPoint>& points, const Eigen::Vector3d& reference_normal,
                 PlanePrimitive& out, double& rms) {
@@ -131,7 +109,7 @@ bool refitPlane(const std::vector<RayPoint>& points, const Eigen::Vector3d& refe
   q.reserve(points.size());
   for (const auto& p : points) q.emplace_back(p.p_FP.dot(u), p.p_FP.dot(v));
   out.boundary_F.clear();
-  for (const auto& h : convexHull(std::move(q))) {
+  for (const auto& h : convexHull2d(std::move(q))) {
     out.boundary_F.push_back(out.offset_m * n + h.x() * u + h.y() * v);
   }
   return true;

@@ -30,8 +30,9 @@ Solid planeSolid(const std::string& id, const modeling::PlanePrimitive& plane,
     ARTISAN_THROW_UNLESS(p_W.allFinite(), "plane ", id, " has a non-finite boundary point");
     points.emplace_back(p_W.dot(u_W), p_W.dot(v_W));
   }
-  const auto hull = internal::convexHull(std::move(points));
-  ARTISAN_THROW_UNLESS(hull.size() >= 3, "plane ", id, " boundary is degenerate (collinear points)");
+  const auto hull = convexHull2d(std::move(points));
+  ARTISAN_THROW_UNLESS(hull.size() >= 3, "plane ", id,
+                       " boundary is degenerate (collinear points)");
   const internal::Rectangle2 rect = internal::minimumAreaRectangle(hull);
   const Eigen::Vector3d x_W = rect.axis_u.x() * u_W + rect.axis_u.y() * v_W;
   const double margin_m = params.inflation_m;
