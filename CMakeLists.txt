@@ -44,7 +44,10 @@ endif()
 
 # Warnings are set per target through this interface library, never globally.
 add_library(artisan_warnings INTERFACE)
+# -Wno-restrict on GCC: GCC 12 reports a false -Wrestrict inside std::string's operator+ at -O3
+# (GCC bug 105329), which -Werror turns into a build failure in code that is correct.
 target_compile_options(artisan_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   $<$<BOOL:${ARTISAN_WERROR}>:-Werror>)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

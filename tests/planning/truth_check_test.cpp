@@ -79,7 +79,8 @@ TEST(CapsuleClearance, AgreesWithDenseSamplingOnRandomScenes) {
     scenes::Scene scene;
     for (int i = 0; i < 4; ++i)
       scene.objects.push_back(sphereAt(
-          "s" + std::to_string(i), {coord(rng) * 2, coord(rng) * 2, coord(rng) * 2}, radius(rng)));
+          std::string("s").append(std::to_string(i)),
+          {coord(rng) * 2, coord(rng) * 2, coord(rng) * 2}, radius(rng)));
     const twin::Capsule capsule{
         {coord(rng), coord(rng), coord(rng)}, {coord(rng), coord(rng), coord(rng)}, 0.05};
     // Dense sampling gives an upper bound of the minimum, and is within L * h / 2 above it.
