@@ -89,7 +89,7 @@ void scanFrames(benchmark::State& state, const Scene& scene, const Eigen::Isomet
   state.counters["valid_px"] = static_cast<double>(valid);
 }
 
-void BM_IodoxFrame(benchmark::State& state) {
+void iodoxFrames(benchmark::State& state, bool ideal) {
   const std::filesystem::path path =
       std::filesystem::path(ARTISAN_SOURCE_DIR) / "scenes" / "iodox" / "iodox.yaml";
   if (!std::filesystem::exists(path)) {
@@ -97,9 +97,16 @@ void BM_IodoxFrame(benchmark::State& state) {
     return;
   }
   const Scene scene = artisan::scenes::loadScene(path);
-  scanFrames(state, scene, artisan::scenes::findSensorPose(scene).X_WS);
+  scanFrames(state, scene, artisan::scenes::findSensorPose(scene).X_WS, ideal);
 }
+
+/// The IODOX cell from its first named pose with every artefact on (Perceptron defaults).
+void BM_IodoxFrame(benchmark::State& state) { iodoxFrames(state, /*ideal=*/false); }
 BENCHMARK(BM_IodoxFrame)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+/// The IODOX cell, exact ranges (`--ideal`): centre rays only.
+void BM_IodoxFrameIdeal(benchmark::State& state) { iodoxFrames(state, /*ideal=*/true); }
+BENCHMARK(BM_IodoxFrameIdeal)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_RandomSceneFrame(benchmark::State& state) {
   const Scene scene = randomScene(static_cast<int>(state.range(1)));

@@ -233,65 +233,82 @@ double fullTorusDistance(double R, double r, const Eigen::Vector3d& p) {
   return std::hypot(rho - R, p.z()) - r;
 }
 
+/// At most four ascending roots (a quartic has no more), without heap allocation: the torus
+/// test runs for every ray that enters a torus' box.
+struct Roots {
+  std::array<double, 4> value{};
+  int count = 0;
+  void push(double s) { value[static_cast<std::size_t>(count++)] = s; }
+  [[nodiscard]] bool empty() const { return count == 0; }
+  [[nodiscard]] double back() const { return value[static_cast<std::size_t>(count - 1)]; }
+  [[nodiscard]] const double* begin() const { return value.data(); }
+  [[nodiscard]] const double* end() const { return value.data() + count; }
+};
+
 /// Real roots of the polynomial of `degree` (coefficients ascending) in [lo, hi], ascending.
 /// Splits the interval at the roots of the derivative (found recursively) so that the
-/// polynomial is monotone on each piece, then bisects each sign-changing piece to full double
-/// precision. Critical points where the polynomial touches zero are returned as (double)
-/// roots when `touches(s)` accepts them.
+/// polynomial is monotone on each piece, then refines each sign-changing piece by Newton steps
+/// safeguarded by bisection (a step leaving the bracket is replaced by the midpoint) until the
+/// iterate stops moving at double precision. Critical points where the polynomial touches
+/// zero are returned as (double) roots when `touches(s)` accepts them.
 template <typename Touch>
 void polyRootsIn(const std::array<double, 5>& c, int degree, double lo, double hi,
-                 const Touch& touches, bool top, std::vector<double>& out) {
+                 const Touch& touches, bool top, Roots& out) {
   if (degree == 1) {
     if (c[1] != 0.0) {
       const double s = -c[0] / c[1];
-      if (s >= lo && s <= hi) out.push_back(s);
+      if (s >= lo && s <= hi) out.push(s);
     }
     return;
   }
   std::array<double, 5> dc{};
   for (int i = 1; i <= degree; ++i)
     dc[static_cast<std::size_t>(i - 1)] = i * c[static_cast<std::size_t>(i)];
-  std::vector<double> crit;
+  Roots crit;
   polyRootsIn(dc, degree - 1, lo, hi, touches, false, crit);
-  std::vector<double> knots;
-  knots.push_back(lo);
+  std::array<double, 6> knots{};
+  int n_knots = 0;
+  knots[static_cast<std::size_t>(n_knots++)] = lo;
   for (double s : crit)
-    if (s > knots.back() && s < hi) knots.push_back(s);
-  knots.push_back(hi);
+    if (s > knots[static_cast<std::size_t>(n_knots - 1)] && s < hi)
+      knots[static_cast<std::size_t>(n_knots++)] = s;
+  knots[static_cast<std::size_t>(n_knots++)] = hi;
   auto f = [&](double s) { return polyEval(c, degree, s); };
-  for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
-    double a = knots[k], b = knots[k + 1];
-    double fa = f(a), fb = f(b);
+  auto df = [&](double s) { return polyEval(dc, degree - 1, s); };
+  for (int k = 0; k + 1 < n_knots; ++k) {
+    double a = knots[static_cast<std::size_t>(k)], b = knots[static_cast<std::size_t>(k + 1)];
+    double fa = f(a);
+    const double fb = f(b);
     if (fa == 0.0) {
-      if (out.empty() || out.back() < a) out.push_back(a);
+      if (out.empty() || out.back() < a) out.push(a);
       continue;
     }
     if (fb == 0.0) {
-      out.push_back(b);
+      out.push(b);
       continue;
     }
     if ((fa < 0.0) == (fb < 0.0)) {
       // No sign change: a touching critical point at the interior knot may be a double root.
-      if (top && k + 1 < knots.size() - 1 && touches(b) && (out.empty() || out.back() < b))
-        out.push_back(b);
+      if (top && k + 1 < n_knots - 1 && touches(b) && (out.empty() || out.back() < b)) out.push(b);
       continue;
     }
+    double x = 0.5 * (a + b);
     for (int it = 0; it < 200; ++it) {
-      const double m = 0.5 * (a + b);
-      if (m <= a || m >= b) break;
-      const double fm = f(m);
-      if (fm == 0.0) {
-        a = b = m;
-        break;
-      }
-      if ((fm < 0.0) == (fa < 0.0)) {
-        a = m;
-        fa = fm;
+      const double fx = f(x);
+      if (fx == 0.0) break;
+      if ((fx < 0.0) == (fa < 0.0)) {
+        a = x;
+        fa = fx;
       } else {
-        b = m;
+        b = x;
       }
+      const double slope = df(x);
+      double next = slope != 0.0 ? x - fx / slope : a;
+      if (!(next > a && next < b)) next = 0.5 * (a + b);
+      if (next == x || next <= a || next >= b) break;
+      x = next;
     }
-    out.push_back(0.5 * (a + b));
+    out.push(x);
   }
 }
 
@@ -333,7 +350,7 @@ void intersectTorus(const TorusSegment& s, const Ray& ray, Best& best) {
   auto touches = [&](double sv) {
     return std::abs(fullTorusDistance(R, r, p0 + sv * d)) <= kTorusGrazeTol_m;
   };
-  std::vector<double> roots;
+  Roots roots;
   polyRootsIn(coeffs, 4, 0.0, t1 - t0, touches, true, roots);
   for (double sv : roots) {
     const Eigen::Vector3d p = p0 + sv * d;
@@ -519,8 +536,10 @@ double distanceToBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
 
 std::optional<ShapeHit> intersectShape(const Shape& shape, const Ray& ray_O, double t_min,
                                        double t_max) {
+  // |d|^2 within 2e-9 of 1 is |d| within 1e-9 of 1 (to first order), without a square root on
+  // this hot path.
   ARTISAN_THROW_UNLESS(
-      std::abs(ray_O.direction.norm() - 1.0) < 1e-9,
+      std::abs(ray_O.direction.squaredNorm() - 1.0) < 2e-9,
       "intersectShape: ray direction must be unit, |d| = ", ray_O.direction.norm());
   Best best{t_min, t_max, std::nullopt};
   if (!(t_min <= t_max)) return std::nullopt;

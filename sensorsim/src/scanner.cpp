@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -113,15 +114,24 @@ struct ObjectData {
   const std::vector<Eigen::Vector3i>* triangles = nullptr;
 };
 
-/// Per-ray state passed to the user-geometry callbacks: the exact double-precision ray and the
-/// nearest analytic hit found so far.
-struct RayContext {
-  RTCIntersectContext context;  // first member: Embree hands back a pointer to it
+/// Rays traced together: one packet of coherent neighbouring pixels (Embree's packet
+/// traversal amortises the BVH walk over them), or a single ray.
+constexpr unsigned kPacketSize = 8;
+
+/// Per-ray state for the user-geometry callbacks: the exact double-precision ray and the
+/// nearest analytic hit found so far. A callback finds its ray's state through the ray's `id`,
+/// which is the index in RayContext::lane, so it does not depend on how Embree packs lanes.
+struct LaneState {
   const scenes::Ray* ray_W = nullptr;
   double t_min = 0.0;
   double best_t = std::numeric_limits<double>::infinity();
   Eigen::Vector3d best_normal_W = Eigen::Vector3d::UnitZ();
   int best_object = -1;
+};
+
+struct RayContext {
+  RTCIntersectContext context;  // first member: Embree hands back a pointer to it
+  std::array<LaneState, kPacketSize> lane;
 };
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
@@ -160,45 +170,57 @@ bool rayMeetsBox(const scenes::Ray& ray, const Eigen::AlignedBox3d& box, double 
 }
 
 void intersectCallback(const RTCIntersectFunctionNArguments* args) {
-  ARTISAN_DEMAND(args->N == 1);
-  if (!args->valid[0]) return;
   auto* ctx = reinterpret_cast<RayContext*>(args->context);
   const auto* data = static_cast<const ObjectData*>(args->geometryUserPtr);
-  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  // Embree's tfar is the float nearest hit so far (possibly a triangle); allow for rounding.
-  const double tfar = static_cast<double>(rayhit->ray.tfar);
-  const double t_max = std::min(ctx->best_t, tfar + 1e-6 * (1.0 + tfar));
-  const scenes::Ray ray_O{data->X_OW * ctx->ray_W->origin,
-                          data->X_OW.linear() * ctx->ray_W->direction};
-  if (!rayMeetsBox(ray_O, data->bounds_O, ctx->t_min, t_max)) return;
-  const std::optional<scenes::ShapeHit> hit =
-      scenes::intersectShape(data->object->shape, ray_O, ctx->t_min, t_max);
-  if (!hit || hit->t >= ctx->best_t) return;
-  ctx->best_t = hit->t;
-  ctx->best_object = data->index;
-  ctx->best_normal_W = data->X_OW.linear().transpose() * hit->normal;
-  rayhit->ray.tfar = static_cast<float>(hit->t);
-  rayhit->hit.Ng_x = static_cast<float>(ctx->best_normal_W.x());
-  rayhit->hit.Ng_y = static_cast<float>(ctx->best_normal_W.y());
-  rayhit->hit.Ng_z = static_cast<float>(ctx->best_normal_W.z());
-  rayhit->hit.u = 0.0f;
-  rayhit->hit.v = 0.0f;
-  rayhit->hit.primID = args->primID;
-  rayhit->hit.geomID = args->geomID;
-  rayhit->hit.instID[0] = args->context->instID[0];
+  const unsigned n = args->N;
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, n);
+  RTCHitN* hits = RTCRayHitN_HitN(args->rayhit, n);
+  for (unsigned k = 0; k < n; ++k) {
+    if (!args->valid[k]) continue;
+    const unsigned id = RTCRayN_id(rays, n, k);
+    ARTISAN_DEMAND(id < kPacketSize);
+    LaneState& lane = ctx->lane[id];
+    // Embree's tfar is the float nearest hit so far (possibly a triangle); allow for rounding.
+    float& tfar_f = RTCRayN_tfar(rays, n, k);
+    const double tfar = static_cast<double>(tfar_f);
+    const double t_max = std::min(lane.best_t, tfar + 1e-6 * (1.0 + tfar));
+    const scenes::Ray ray_O{data->X_OW * lane.ray_W->origin,
+                            data->X_OW.linear() * lane.ray_W->direction};
+    if (!rayMeetsBox(ray_O, data->bounds_O, lane.t_min, t_max)) continue;
+    const std::optional<scenes::ShapeHit> hit =
+        scenes::intersectShape(data->object->shape, ray_O, lane.t_min, t_max);
+    if (!hit || hit->t >= lane.best_t) continue;
+    lane.best_t = hit->t;
+    lane.best_object = data->index;
+    lane.best_normal_W = data->X_OW.linear().transpose() * hit->normal;
+    tfar_f = static_cast<float>(hit->t);
+    RTCHitN_Ng_x(hits, n, k) = static_cast<float>(lane.best_normal_W.x());
+    RTCHitN_Ng_y(hits, n, k) = static_cast<float>(lane.best_normal_W.y());
+    RTCHitN_Ng_z(hits, n, k) = static_cast<float>(lane.best_normal_W.z());
+    RTCHitN_u(hits, n, k) = 0.0f;
+    RTCHitN_v(hits, n, k) = 0.0f;
+    RTCHitN_primID(hits, n, k) = args->primID;
+    RTCHitN_geomID(hits, n, k) = args->geomID;
+    RTCHitN_instID(hits, n, k, 0) = args->context->instID[0];
+  }
 }
 
 void occludedCallback(const RTCOccludedFunctionNArguments* args) {
-  ARTISAN_DEMAND(args->N == 1);
-  if (!args->valid[0]) return;
   const auto* data = static_cast<const ObjectData*>(args->geometryUserPtr);
-  auto* ray = reinterpret_cast<RTCRay*>(args->ray);
-  const Eigen::Vector3d origin_W(ray->org_x, ray->org_y, ray->org_z);
-  const Eigen::Vector3d direction_W =
-      Eigen::Vector3d(ray->dir_x, ray->dir_y, ray->dir_z).normalized();
-  const scenes::Ray ray_O{data->X_OW * origin_W, data->X_OW.linear() * direction_W};
-  if (scenes::intersectShape(data->object->shape, ray_O, ray->tnear, ray->tfar)) {
-    ray->tfar = -std::numeric_limits<float>::infinity();
+  const unsigned n = args->N;
+  for (unsigned k = 0; k < n; ++k) {
+    if (!args->valid[k]) continue;
+    float& tfar = RTCRayN_tfar(args->ray, n, k);
+    const Eigen::Vector3d origin_W(RTCRayN_org_x(args->ray, n, k), RTCRayN_org_y(args->ray, n, k),
+                                   RTCRayN_org_z(args->ray, n, k));
+    const Eigen::Vector3d direction_W =
+        Eigen::Vector3d(RTCRayN_dir_x(args->ray, n, k), RTCRayN_dir_y(args->ray, n, k),
+                        RTCRayN_dir_z(args->ray, n, k))
+            .normalized();
+    const scenes::Ray ray_O{data->X_OW * origin_W, data->X_OW.linear() * direction_W};
+    if (scenes::intersectShape(data->object->shape, ray_O, RTCRayN_tnear(args->ray, n, k), tfar)) {
+      tfar = -std::numeric_limits<float>::infinity();
+    }
   }
 }
 
@@ -234,6 +256,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 
 class PixelRandom {
  public:
+  PixelRandom() = default;
   PixelRandom(std::uint64_t seed, int frame_index, std::size_t pixel)
       : state_(splitmix64(splitmix64(splitmix64(seed) ^ static_cast<std::uint64_t>(frame_index)) ^
                           static_cast<std::uint64_t>(pixel))) {}
@@ -249,7 +272,7 @@ class PixelRandom {
   }
 
  private:
-  std::uint64_t state_;
+  std::uint64_t state_ = 0;
 };
 
 /// One traced beam (centre ray or sub-beam).
@@ -351,12 +374,43 @@ struct Scanner::Impl {
     }
   }
 
+  /// The hit of one ray after a query, from Embree's answer for it (geomID, primID, tfar) and
+  /// the exact analytic hit its callbacks recorded in `lane`.
+  std::optional<scenes::SceneHit> finish(unsigned geom_id, unsigned prim_id, float tfar,
+                                         const LaneState& lane, double t_max) const {
+    if (geom_id == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    const scenes::Ray& ray_W = *lane.ray_W;
+    const ObjectData& data = objects[geom_id];
+    scenes::SceneHit hit;
+    hit.object_index = data.index;
+    if (data.is_mesh) {
+      const Eigen::Vector3i& tri = (*data.triangles)[prim_id];
+      const Eigen::Vector3d& a = data.vertices_W[tri[0]];
+      const Eigen::Vector3d& b = data.vertices_W[tri[1]];
+      const Eigen::Vector3d& c = data.vertices_W[tri[2]];
+      const std::optional<double> t = intersectTriangle(ray_W, a, b, c);
+      hit.t = t ? *t : static_cast<double>(tfar);
+      if (hit.t < lane.t_min || hit.t > t_max) return std::nullopt;
+      Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
+      if (normal.dot(ray_W.direction) > 0) normal = -normal;
+      hit.normal_W = normal;
+    } else {
+      ARTISAN_DEMAND(lane.best_object == data.index);
+      hit.t = lane.best_t;
+      hit.normal_W = lane.best_normal_W;
+    }
+    hit.p_W = ray_W.origin + hit.t * ray_W.direction;
+    return hit;
+  }
+
+  static float embreeTfar(double t_max) {
+    return static_cast<float>(t_max) * (1.0f + 1e-6f) + 1e-6f;
+  }
+
   std::optional<scenes::SceneHit> cast(const scenes::Ray& ray_W, double t_min, double t_max) const {
     RayContext ctx;
     rtcInitIntersectContext(&ctx.context);
-    ctx.ray_W = &ray_W;
-    ctx.t_min = t_min;
-    ctx.best_t = t_max;
+    ctx.lane[0] = LaneState{&ray_W, t_min, t_max};
     RTCRayHit rayhit;
     rayhit.ray.org_x = static_cast<float>(ray_W.origin.x());
     rayhit.ray.org_y = static_cast<float>(ray_W.origin.y());
@@ -365,7 +419,7 @@ struct Scanner::Impl {
     rayhit.ray.dir_y = static_cast<float>(ray_W.direction.y());
     rayhit.ray.dir_z = static_cast<float>(ray_W.direction.z());
     rayhit.ray.tnear = static_cast<float>(t_min);
-    rayhit.ray.tfar = static_cast<float>(t_max) * (1.0f + 1e-6f) + 1e-6f;
+    rayhit.ray.tfar = embreeTfar(t_max);
     rayhit.ray.mask = 0xFFFFFFFFu;
     rayhit.ray.flags = 0;
     rayhit.ray.time = 0.0f;
@@ -373,34 +427,48 @@ struct Scanner::Impl {
     rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(rtc_scene, &ctx.context, &rayhit);
-    if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    const ObjectData& data = objects[rayhit.hit.geomID];
-    scenes::SceneHit hit;
-    hit.object_index = data.index;
-    if (data.is_mesh) {
-      const Eigen::Vector3i& tri = (*data.triangles)[rayhit.hit.primID];
-      const Eigen::Vector3d& a = data.vertices_W[tri[0]];
-      const Eigen::Vector3d& b = data.vertices_W[tri[1]];
-      const Eigen::Vector3d& c = data.vertices_W[tri[2]];
-      const std::optional<double> t = intersectTriangle(ray_W, a, b, c);
-      hit.t = t ? *t : static_cast<double>(rayhit.ray.tfar);
-      if (hit.t < t_min || hit.t > t_max) return std::nullopt;
-      Eigen::Vector3d normal = (b - a).cross(c - a).normalized();
-      if (normal.dot(ray_W.direction) > 0) normal = -normal;
-      hit.normal_W = normal;
-    } else {
-      ARTISAN_DEMAND(ctx.best_object == data.index);
-      hit.t = ctx.best_t;
-      hit.normal_W = ctx.best_normal_W;
-    }
-    hit.p_W = ray_W.origin + hit.t * ray_W.direction;
-    return hit;
+    return finish(rayhit.hit.geomID, rayhit.hit.primID, rayhit.ray.tfar, ctx.lane[0], t_max);
   }
 
-  BeamSample trace(const Eigen::Vector3d& origin_W, const Eigen::Vector3d& direction_W) const {
+  /// cast() for up to kPacketSize rays at once (a packet query; same answers ray by ray).
+  void castPacket(const scenes::Ray* rays_W, unsigned count, double t_min, double t_max,
+                  std::optional<scenes::SceneHit>* out) const {
+    ARTISAN_DEMAND(count <= kPacketSize);
+    RayContext ctx;
+    rtcInitIntersectContext(&ctx.context);
+    ctx.context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) int valid[kPacketSize];
+    RTCRayHit8 rayhit;
+    for (unsigned k = 0; k < kPacketSize; ++k) {
+      const scenes::Ray& ray_W = rays_W[k < count ? k : 0];
+      valid[k] = k < count ? -1 : 0;
+      ctx.lane[k] = LaneState{&ray_W, t_min, t_max};
+      rayhit.ray.org_x[k] = static_cast<float>(ray_W.origin.x());
+      rayhit.ray.org_y[k] = static_cast<float>(ray_W.origin.y());
+      rayhit.ray.org_z[k] = static_cast<float>(ray_W.origin.z());
+      rayhit.ray.dir_x[k] = static_cast<float>(ray_W.direction.x());
+      rayhit.ray.dir_y[k] = static_cast<float>(ray_W.direction.y());
+      rayhit.ray.dir_z[k] = static_cast<float>(ray_W.direction.z());
+      rayhit.ray.tnear[k] = static_cast<float>(t_min);
+      rayhit.ray.tfar[k] = embreeTfar(t_max);
+      rayhit.ray.mask[k] = 0xFFFFFFFFu;
+      rayhit.ray.flags[k] = 0;
+      rayhit.ray.time[k] = 0.0f;
+      rayhit.ray.id[k] = k;
+      rayhit.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      rayhit.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect8(valid, rtc_scene, &ctx.context, &rayhit);
+    for (unsigned k = 0; k < count; ++k) {
+      out[k] = finish(rayhit.hit.geomID[k], rayhit.hit.primID[k], rayhit.ray.tfar[k], ctx.lane[k],
+                      t_max);
+    }
+  }
+
+  /// The beam sample of a ray that found `hit` (or nothing).
+  BeamSample sample(const std::optional<scenes::SceneHit>& hit,
+                    const Eigen::Vector3d& direction_W) const {
     BeamSample sample;
-    const scenes::Ray ray{origin_W, direction_W};
-    const std::optional<scenes::SceneHit> hit = cast(ray, 0.0, params.max_range_m);
     if (!hit) return sample;
     sample.hit = true;
     sample.range_m = hit->t;
@@ -411,6 +479,16 @@ struct Scanner::Impl {
     const double r_ratio = params.noise.reference_range_m / std::max(hit->t, 1e-9);
     sample.signal = albedo * sample.cos_incidence * r_ratio * r_ratio;
     return sample;
+  }
+
+  /// Traces `count` (<= kPacketSize) beams from one origin as a packet.
+  void tracePacket(const Eigen::Vector3d& origin_W, const Eigen::Vector3d* directions_W,
+                   unsigned count, BeamSample* out) const {
+    std::array<scenes::Ray, kPacketSize> rays;
+    std::array<std::optional<scenes::SceneHit>, kPacketSize> hits;
+    for (unsigned k = 0; k < count; ++k) rays[k] = scenes::Ray{origin_W, directions_W[k]};
+    castPacket(rays.data(), count, 0.0, params.max_range_m, hits.data());
+    for (unsigned k = 0; k < count; ++k) out[k] = sample(hits[k], directions_W[k]);
   }
 };
 
@@ -460,6 +538,12 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
   const double footprint_radius_rad = 0.5 * noise.beam_divergence_rad;
   const double ring_rad = footprint_radius_rad * 2.0 / 3.0;
   const double ring_weight = std::exp(-2.0 * (2.0 / 3.0) * (2.0 / 3.0));
+  const double tan_ring = std::tan(ring_rad);
+  std::array<double, 6> ring_cos{}, ring_sin{};
+  for (int k = 0; k < 6; ++k) {
+    ring_cos[static_cast<std::size_t>(k)] = std::cos(k * (3.14159265358979323846 / 3.0));
+    ring_sin[static_cast<std::size_t>(k)] = std::sin(k * (3.14159265358979323846 / 3.0));
+  }
   const double max_cos_floor = std::cos(noise.max_incidence_rad);
 
   std::vector<BeamSample> centre(n);
@@ -468,9 +552,12 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
     // Pass 1: centre rays.
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
       for (int row = rows.begin(); row != rows.end(); ++row) {
-        for (int col = 0; col < width; ++col) {
+        for (int col = 0; col < width; col += static_cast<int>(kPacketSize)) {
           const std::size_t i = static_cast<std::size_t>(row) * width + col;
-          centre[i] = impl.trace(origin_W, R_WS * impl.directions_S[i]);
+          const unsigned count = static_cast<unsigned>(std::min<int>(kPacketSize, width - col));
+          std::array<Eigen::Vector3d, kPacketSize> directions_W;
+          for (unsigned k = 0; k < count; ++k) directions_W[k] = R_WS * impl.directions_S[i + k];
+          impl.tracePacket(origin_W, directions_W.data(), count, &centre[i]);
         }
       }
     });
@@ -500,25 +587,29 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           bool returns = c.returns();
           bool mixed = false;
           if (sub_beams) {
-            const double az = azimuthOf(params, col + 0.5);
-            const double el = elevationOf(params, row + 0.5);
+            // The ring of sub-beams on a circular cone of half-angle ring_rad about the centre
+            // ray: offsets along the unit azimuth and elevation tangents of the centre ray.
+            const Eigen::Vector3d& d_c = impl.directions_S[i];
+            const double cos_el = std::max(std::hypot(d_c.x(), d_c.y()), 1e-12);
+            const Eigen::Vector3d e_az(-d_c.y() / cos_el, d_c.x() / cos_el, 0.0);
+            const Eigen::Vector3d e_el = d_c.cross(e_az);  // unit: e_az is orthogonal to d_c
             BeamSample samples[7];
             double weights[7];
             samples[0] = c;
             weights[0] = 1.0;
+            std::array<Eigen::Vector3d, 6> ring_W;
             for (int k = 0; k < 6; ++k) {
-              const double phi = k * (3.14159265358979323846 / 3.0);
-              const Eigen::Vector3d d_S =
-                  directionFromAngles(az + ring_rad * std::cos(phi) / std::max(std::cos(el), 1e-6),
-                                      el + ring_rad * std::sin(phi));
-              samples[k + 1] = impl.trace(origin_W, R_WS * d_S);
+              ring_W[static_cast<std::size_t>(k)] =
+                  R_WS * (d_c + tan_ring * (ring_cos[k] * e_az + ring_sin[k] * e_el)).normalized();
               weights[k + 1] = ring_weight;
             }
+            impl.tracePacket(origin_W, ring_W.data(), 6, &samples[1]);
             double total_weight = 0, energy = 0, energy_range = 0;
             double min_range = std::numeric_limits<double>::infinity(), max_range = -min_range;
             int first_object = -2;
             bool several_objects = false;
-            std::vector<std::pair<int, double>> energy_per_object;
+            std::array<std::pair<int, double>, 7> energy_storage;
+            std::size_t n_energy = 0;
             for (int k = 0; k < 7; ++k) {
               total_weight += weights[k];
               const BeamSample& s = samples[k];
@@ -530,10 +621,11 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
               max_range = std::max(max_range, s.range_m);
               if (first_object == -2) first_object = s.object;
               several_objects |= s.object != first_object;
-              auto it = std::find_if(energy_per_object.begin(), energy_per_object.end(),
+              const auto energy_end = energy_storage.begin() + n_energy;
+              auto it = std::find_if(energy_storage.begin(), energy_end,
                                      [&](const auto& p) { return p.first == s.object; });
-              if (it == energy_per_object.end()) {
-                energy_per_object.emplace_back(s.object, e);
+              if (it == energy_end) {
+                energy_storage[n_energy++] = {s.object, e};
               } else {
                 it->second += e;
               }
@@ -542,7 +634,7 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
               returns = true;
               signal = energy / total_weight;
               const auto best = std::max_element(
-                  energy_per_object.begin(), energy_per_object.end(),
+                  energy_storage.begin(), energy_storage.begin() + n_energy,
                   [](const auto& a, const auto& b) { return a.second < b.second; });
               label = best->first;
               for (int k = 0; k < 7; ++k) {
@@ -563,7 +655,10 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           std::uint8_t flags = 0;
           if (c.too_near && !returns) flags |= kPixelTooNear;
           if (mixed) flags |= kPixelMixed;
-          PixelRandom random(seed, frame_index, i);
+          // Seeded per pixel only where it is used (an ideal frame draws no numbers).
+          PixelRandom random = (noise.dropouts || noise.range_noise)
+                                   ? PixelRandom(seed, frame_index, i)
+                                   : PixelRandom();
           if (returns && noise.dropouts) {
             const double u = random.uniform();
             const double x = signal / noise.dropout_signal_50;
