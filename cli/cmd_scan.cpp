@@ -1,5 +1,6 @@
 /// `artisan scan SCENE [--pose x,y,z,roll,pitch,yaw | --view NAME] [--frames N] [--seed S]
-///  [--noise SIGMA] [--ideal] [--threads N] -o DIR [--json]`: simulated Perceptron frames of a
+///  [--noise SIGMA] [--resolution W,H] [--fov AZ,EL] [--range MIN,MAX] [--ideal] [--threads N]
+///  -o DIR [--json]`: simulated Perceptron frames of a
 /// ground-truth scene, written as organized PCD files with range, reflectance and label pictures.
 #include <unistd.h>
 
@@ -29,6 +30,9 @@ struct ScanOptions {
   int frames = 1;
   std::uint64_t seed = 1;
   double noise_sigma_m = -1.0;  ///< < 0: the scanner's default
+  std::string resolution;       ///< "width,height" in pixels; empty: 256,256
+  std::string fov_deg;          ///< "azimuth,elevation" in degrees; empty: 60,60
+  std::string range_m;          ///< "min,max" in metres; empty: 2,40
   bool ideal = false;
   int threads = 0;
   bool json_output = false;
@@ -60,6 +64,31 @@ void runScan(const ScanOptions& o) {
   }
 
   sensorsim::ScannerParams params;
+  if (!o.resolution.empty()) {
+    const std::vector<double> v = parseNumberList(o.resolution, 2, "--resolution");
+    for (const double x : v) {
+      ARTISAN_THROW_UNLESS(x == std::floor(x) && x >= 1 && x <= 32768,
+                           "--resolution: width and height must be whole numbers in 1..32768, got ",
+                           o.resolution);
+    }
+    params.width = static_cast<int>(v[0]);
+    params.height = static_cast<int>(v[1]);
+  }
+  if (!o.fov_deg.empty()) {
+    const std::vector<double> v = parseNumberList(o.fov_deg, 2, "--fov");
+    ARTISAN_THROW_UNLESS(v[0] > 0 && v[0] < 360 && v[1] > 0 && v[1] < 180,
+                         "--fov: azimuth must be in (0, 360) and elevation in (0, 180) degrees, "
+                         "got ",
+                         o.fov_deg);
+    constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+    params.fov_azimuth_rad = v[0] * kDegToRad;
+    params.fov_elevation_rad = v[1] * kDegToRad;
+  }
+  if (!o.range_m.empty()) {
+    const std::vector<double> v = parseNumberList(o.range_m, 2, "--range");
+    params.min_range_m = v[0];
+    params.max_range_m = v[1];
+  }
   if (o.noise_sigma_m >= 0) params.noise.range_sigma_m = o.noise_sigma_m;
   if (o.ideal) params = params.ideal();
   params.num_threads = o.threads;
@@ -157,6 +186,12 @@ void addScanCommand(CLI::App& app) {
   cmd->add_option("--noise", options->noise_sigma_m,
                   "range noise standard deviation in metres (default 0.06)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--resolution", options->resolution,
+                  "image size width,height in pixels (default 256,256)");
+  cmd->add_option("--fov", options->fov_deg,
+                  "field of view azimuth,elevation in DEGREES (default 60,60)");
+  cmd->add_option("--range", options->range_m,
+                  "range window min,max in metres (default 2,40): returns outside it are dropped");
   cmd->add_flag("--ideal", options->ideal,
                 "turn every artefact off (noise, mixed pixels, dropouts, quantisation): exact "
                 "ranges");

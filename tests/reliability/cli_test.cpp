@@ -126,5 +126,28 @@ TEST(HostileCli, UnreachableGoalIsExitTwoWithAReasonAndNoPathFile) {
   EXPECT_FALSE(fs::exists(dir / "path.json"));
 }
 
+// Other scanners from the command line: image size, field of view and range window.
+TEST(HostileCli, ScanTakesAnotherScannersGeometry) {
+  const fs::path dir = scratchDir("cli_scanner");
+  const CliResult r =
+      runCli("scan testbed --ideal --resolution 64,48 --fov 90,45 --range 1,30 -o " +
+                 (dir / "out").string(),
+             dir);
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const OrganizedScan scan = readPcd(dir / "out" / "frame-000.pcd");
+  EXPECT_EQ(scan.width, 64);
+  EXPECT_EQ(scan.height, 48);
+  EXPECT_GT(scan.countValid(), 0u);
+  for (const char* bad : {"--resolution 0,10", "--resolution 10.5,10", "--resolution 64",
+                          "--fov 400,10", "--fov 0,10", "--range 30,2", "--range=-1,nan"}) {
+    SCOPED_TRACE(bad);
+    const fs::path out = dir / "bad";
+    const CliResult b = runCli(std::string("scan testbed ") + bad + " -o " + out.string(), dir);
+    EXPECT_EQ(b.exit_code, 1) << b.stderr_text;
+    EXPECT_EQ(b.stderr_text.rfind("artisan: error: ", 0), 0u) << b.stderr_text;
+    EXPECT_FALSE(fs::exists(out / "frame-000.pcd"));
+  }
+}
+
 }  // namespace
 }  // namespace artisan::reliability
