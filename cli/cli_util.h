@@ -6,7 +6,11 @@
 #include <string>
 #include <vector>
 
+#include "artisan/common/output_guard.h"
+
 namespace artisan::cli {
+
+using ::artisan::OutputGuard;
 
 /// Parses "a,b,c" into numbers; throws artisan::Error naming `option` unless there are exactly
 /// `expected_count` finite numbers (any count when expected_count is 0).

@@ -15,6 +15,7 @@
 #include <random>
 
 #include "artisan/common/atomic_file.h"
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/modeling/unexplained.h"
@@ -209,6 +210,8 @@ std::vector<int> visiblePixels(const sensorsim::SimulatedFrame& frame, std::size
 void runDemo(const DemoOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path out = fs::absolute(o.out_dir);
+  OutputGuard guard;  // Ctrl-C, --time-limit or an error: no partial demo folder is left
+  guard.directory(out);
   ensureDirectory(out);
   ensureDirectory(out / "scans");
   json report;
@@ -240,6 +243,7 @@ void runDemo(const DemoOptions& o) {
       scanner_params.width, scanner_params.height, pose.name.c_str(),
       scanner_params.noise.range_sigma_m, t_scan, (out / "scans").c_str());
 
+  throwIfCancelled("demo");
   // 3. Reconstruction (the modeling core sees the scans only).
   t0 = std::chrono::steady_clock::now();
   const modeling::ModelResult model = modeling::reconstruct(scans, {});
@@ -254,6 +258,7 @@ void runDemo(const DemoOptions& o) {
   say(o, "  model:  %zu planes, %zu cylinders, %zu rejected candidates  (%.2f s) -> %s\n", planes,
       cylinders, model.rejected.size(), t_model, (out / "world.json").c_str());
 
+  throwIfCancelled("demo");
   // 4. Exports.
   twin::exportUrdf(world, out / "world.urdf");
   twin::exportSdf(world, out / "world.sdf");
@@ -360,6 +365,7 @@ void runDemo(const DemoOptions& o) {
   report["timings_s"] = {{"scan", t_scan}, {"model", t_model}, {"total", secondsSince(t_start)}};
   report["output_dir"] = out.string();
   writeFileAtomically(out / "report.json", report.dump(2) + "\n");
+  guard.commit();
   if (o.json_output) {
     std::printf("%s\n", report.dump(2).c_str());
   } else {

@@ -4,6 +4,7 @@
 #include "artisan/common/error.h"
 #include "artisan/twin/export.h"
 #include "artisan/twin/world_model.h"
+#include "cli_util.h"
 #include "command.h"
 
 namespace artisan::cli {
@@ -26,10 +27,14 @@ void runExport(const ExportOptions& o) {
   params.solids.inflation_m = o.inflation_m;
   params.solids.include_candidates = !o.accepted_only;
   const std::size_t solids = twin::worldSolids(world, params.solids).size();
+  OutputGuard guard;  // one export failing removes the others written by this run
+  for (const std::string* path : {&o.urdf, &o.sdf, &o.mjcf, &o.mesh})
+    if (!path->empty()) guard.file(*path);
   if (!o.urdf.empty()) twin::exportUrdf(world, o.urdf, params);
   if (!o.sdf.empty()) twin::exportSdf(world, o.sdf, params);
   if (!o.mjcf.empty()) twin::exportMjcf(world, o.mjcf, params);
   if (!o.mesh.empty()) twin::exportMesh(world, o.mesh, params);
+  guard.commit();
   for (const std::string* f : {&o.urdf, &o.sdf, &o.mjcf, &o.mesh}) {
     if (!f->empty()) std::printf("wrote %s (%zu solids)\n", f->c_str(), solids);
   }

@@ -69,6 +69,10 @@ void runModel(const ModelOptions& o) {
   params.sigma_m = o.sigma_m;
   // Frames from several sensor poses are several views: each pose's frames are averaged and
   // modelled, then the views are fused into one world model (modeling/fusion.h).
+  OutputGuard guard;  // a failure half-way (or Ctrl-C, --time-limit) leaves no partial outputs
+  guard.file(o.output);
+  if (!o.segmentation.empty()) guard.file(o.segmentation);
+  if (!o.debug_dir.empty()) guard.directory(o.debug_dir);
   if (groupByViewpoint(frames).size() > 1) {
     ARTISAN_THROW_UNLESS(o.segmentation.empty() && o.debug_dir.empty(),
                          "--segmentation and --debug-dir need frames of one pose (got several "
@@ -76,6 +80,7 @@ void runModel(const ModelOptions& o) {
     MultiViewSummary summary;
     const twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
     twin::saveWorld(world, o.output);
+    guard.commit();
     std::printf("%zu views fused into %zu primitives; wrote %s\n", summary.views,
                 world.primitives.size(), o.output.c_str());
     for (const std::string& note : summary.notes) std::printf("  %s\n", note.c_str());
@@ -119,6 +124,7 @@ void runModel(const ModelOptions& o) {
     }
   }
 
+  guard.commit();
   if (o.json) {
     nlohmann::json j;
     j["output"] = o.output;

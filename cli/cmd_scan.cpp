@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 #include "artisan/scenes/scene_file.h"
 #include "artisan/sensorsim/scanner.h"
@@ -96,6 +97,8 @@ void runScan(const ScanOptions& o) {
   const sensorsim::Scanner scanner(scene, params);
 
   const fs::path out(o.out_dir);
+  OutputGuard guard;  // Ctrl-C, --time-limit or an error: no partial sequence is left behind
+  guard.directory(out);
   ensureDirectory(out);
   const bool progress = o.frames > 1 && ::isatty(STDERR_FILENO);
   json frames_json = json::array();
@@ -105,6 +108,8 @@ void runScan(const ScanOptions& o) {
       std::fprintf(stderr, "\rscanning frame %d/%d", k + 1, o.frames);
       std::fflush(stderr);
     }
+    throwIfCancelled("scan (frame " + std::to_string(k + 1) + " of " + std::to_string(o.frames) +
+                     ")");
     const sensorsim::SimulatedFrame frame = scanner.scanFrame(X_WS, o.seed, k);
     char stem[32];
     std::snprintf(stem, sizeof(stem), "frame-%03d", k);
@@ -128,6 +133,7 @@ void runScan(const ScanOptions& o) {
                            {"dropouts", dropouts}});
   }
   if (progress) std::fprintf(stderr, "\r%*s\r", 40, "");
+  guard.commit();
   const double elapsed_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Eigen::Vector3d p = X_WS.translation();

@@ -5,7 +5,9 @@
 #include <cstdio>
 #include <exception>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
+#include "cli_util.h"
 #include "command.h"
 
 namespace artisan::cli {
@@ -29,6 +31,17 @@ int main(int argc, char** argv) {
   std::stable_sort(registry.begin(), registry.end(),
                    [](const auto& a, const auto& b) { return a.order < b.order; });
   for (const auto& command : registry) command.add(app);
+  app.add_option_function<std::string>(
+         "--time-limit",
+         [](const std::string& text) {
+           const double seconds = artisan::cli::parseNumberList(text, 1, "--time-limit")[0];
+           ARTISAN_THROW_UNLESS(seconds > 0, "--time-limit: must be > 0 seconds, got ", text);
+           artisan::setTimeLimit(seconds);
+         },
+         "stop long work after this many SECONDS of wall time (exit 124, partial output "
+         "removed); Ctrl-C stops it the same way (exit 130)")
+      ->type_name("SECONDS");
+  artisan::installInterruptHandlers();
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
@@ -40,6 +53,10 @@ int main(int argc, char** argv) {
     // Bad command-line values are bad input like any other: one line, exit 1.
     std::fprintf(stderr, "artisan: error: %s (see --help)\n", e.what());
     return 1;
+  } catch (const artisan::Cancelled& e) {
+    // Exit codes as timeout(1) and shells give them: 124 timed out, 130 = 128 + SIGINT.
+    std::fprintf(stderr, "artisan: %s; partial output removed\n", e.what());
+    return e.reason() == artisan::CancelReason::kTimedOut ? 124 : 130;
   } catch (const artisan::Error& e) {
     std::fprintf(stderr, "artisan: error: %s\n", e.what());
     return 1;

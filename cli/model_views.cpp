@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
 
@@ -43,6 +44,7 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
   std::vector<modeling::ViewModel> views;
   std::vector<std::vector<std::string>> view_files;
   for (const auto& g : groups) {
+    throwIfCancelled("multi-view modeling");
     std::vector<OrganizedScan> frames;
     std::vector<std::string> files;
     for (std::size_t i : g) {

@@ -9,6 +9,7 @@
 #include <limits>
 #include <variant>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 
 namespace artisan::modeling {
@@ -58,6 +59,7 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.roi = resolveRoi(params.roi, frames.front().width, frames.front().height);
   RangeImage averaged = averageFrames(frames, out.roi, params.averaging);
   out.timings.push_back(clock.lap("temporal averaging"));
+  throwIfCancelled("modeling (after temporal averaging)");
   if (params.sigma_m > 0) {
     out.sigma_m = params.sigma_m;
   } else {
@@ -68,22 +70,28 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
     if (params.range_dependent_noise) setPixelSigma(averaged, noise);
   }
   out.timings.push_back(clock.lap("noise estimate"));
+  throwIfCancelled("modeling (after noise estimate)");
   out.smoothed = smoothRange(averaged, out.sigma_m, params.smoothing);
   out.sigma_smoothed_m = out.sigma_m * out.smoothed.noise_scale;
   out.timings.push_back(clock.lap("spatial smoothing"));
+  throwIfCancelled("modeling (after spatial smoothing)");
   out.mesh = buildMesh(out.smoothed, out.sigma_m, params.mesh);
   for (std::size_t i = 0; i < out.mesh.size(); ++i) out.mesh_vertices += out.mesh.vertex(i);
   out.mesh_edges = out.mesh.edgeCount();
   out.timings.push_back(clock.lap("mesh"));
+  throwIfCancelled("modeling (after mesh)");
   PlanarSegmentation planar = segmentPlanes(out.mesh, params.planar);
   out.planar_regions = planar.regions.size();
   out.timings.push_back(clock.lap("planar segmentation"));
+  throwIfCancelled("modeling (after planar segmentation)");
   QuadricSegmentation quadric = segmentQuadrics(out.mesh, planar, params.quadric);
   out.quadric_regions = quadric.regions.size();
   out.timings.push_back(clock.lap("quadric segmentation"));
+  throwIfCancelled("modeling (after quadric segmentation)");
   Extraction extraction =
       extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
   out.timings.push_back(clock.lap("primitive extraction"));
+  throwIfCancelled("modeling (after primitive extraction)");
   out.primitives = std::move(extraction.primitives);
   out.rejected = std::move(extraction.rejected);
   out.planar_labels = std::move(planar.labels);

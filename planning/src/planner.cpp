@@ -26,6 +26,7 @@
 #include <map>
 #include <mutex>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 
 namespace artisan::planning {
@@ -243,7 +244,11 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
   planner->setup();
 
   const auto solve_start = std::chrono::steady_clock::now();
-  const ob::PlannerStatus status = planner->solve(params.timeout_s);
+  // The planning budget, or Ctrl-C / the command's time limit, whichever comes first.
+  const ob::PlannerStatus status = planner->solve(ob::plannerOrTerminationCondition(
+      ob::timedPlannerTerminationCondition(params.timeout_s),
+      ob::PlannerTerminationCondition([] { return cancelReason() != CancelReason::kNone; })));
+  throwIfCancelled("motion planning");
   result.planning_time_s = internal::secondsSince(solve_start);
   result.path.planning_time_s = result.planning_time_s;
 

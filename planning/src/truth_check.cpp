@@ -5,6 +5,7 @@
 #include <limits>
 #include <queue>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 #include "artisan/scenes/geometry.h"
 
@@ -156,6 +157,7 @@ TruthCheckResult checkPathAgainstTruth(const RobotModel& robot_in, const scenes:
     const auto n = static_cast<std::size_t>(steps);
     result.max_step_displacement_m =
         std::max(result.max_step_displacement_m, displacement_m / steps);
+    throwIfCancelled("the ground-truth check of the path");
     for (std::size_t k = 1; k <= n; ++k) {
       const double s = static_cast<double>(k) / steps;
       const Eigen::VectorXd q = k == n ? path.waypoints[i + 1] : path.waypoints[i] + s * dq;

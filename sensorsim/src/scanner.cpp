@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 
 namespace artisan::sensorsim {
@@ -705,7 +706,10 @@ std::vector<SimulatedFrame> Scanner::scanSequence(const Eigen::Isometry3d& X_WS,
   ARTISAN_THROW_UNLESS(n_frames >= 0, "scanSequence: n_frames must be >= 0, got ", n_frames);
   std::vector<SimulatedFrame> frames;
   frames.reserve(static_cast<std::size_t>(n_frames));
-  for (int k = 0; k < n_frames; ++k) frames.push_back(scanFrame(X_WS, seed, k));
+  for (int k = 0; k < n_frames; ++k) {
+    throwIfCancelled("scanning");
+    frames.push_back(scanFrame(X_WS, seed, k));
+  }
   return frames;
 }
 

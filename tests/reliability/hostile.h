@@ -4,6 +4,7 @@
 /// test helpers on purpose.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -20,9 +21,11 @@ namespace artisan::reliability {
 
 namespace fs = std::filesystem;
 
-/// A fresh, empty directory for one test (removed first if a previous run left it).
+/// A fresh, empty directory for one test (removed first if a previous run left it). The process
+/// id keeps test runs of two build trees at the same time apart.
 inline fs::path scratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("artisan_reliability_" + name);
+  const fs::path dir = fs::temp_directory_path() /
+                       ("artisan_reliability_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
