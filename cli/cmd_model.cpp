@@ -13,8 +13,10 @@
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
 #include "artisan/common/pgm.h"
+#include "artisan/common/ply_io.h"
 #include "artisan/common/png.h"
 #include "artisan/modeling/reconstruct.h"
+#include "artisan/modeling/unexplained.h"
 #include "artisan/twin/world_model.h"
 #include "cli_util.h"
 #include "command.h"
@@ -27,7 +29,8 @@ struct ModelOptions {
   std::vector<std::string> scans;
   std::string roi;
   std::string debug_dir;
-  std::string segmentation;  ///< 16-bit PGM of the quadric region labels (label + 1)
+  std::string segmentation;        ///< 16-bit PGM of the quadric region labels (label + 1)
+  std::string unexplained_points;  ///< PLY of the returns no primitive explains
   std::string output;
   bool json = false;
   bool timings = false;
@@ -73,10 +76,12 @@ void runModel(const ModelOptions& o) {
   guard.file(o.output);
   if (!o.segmentation.empty()) guard.file(o.segmentation);
   if (!o.debug_dir.empty()) guard.directory(o.debug_dir);
+  if (!o.unexplained_points.empty()) guard.file(o.unexplained_points);
   if (groupByViewpoint(frames).size() > 1) {
-    ARTISAN_THROW_UNLESS(o.segmentation.empty() && o.debug_dir.empty(),
-                         "--segmentation and --debug-dir need frames of one pose (got several "
-                         "viewpoints)");
+    ARTISAN_THROW_UNLESS(
+        o.segmentation.empty() && o.debug_dir.empty() && o.unexplained_points.empty(),
+        "--segmentation, --debug-dir and --unexplained-points need frames of one pose (got "
+        "several viewpoints)");
     MultiViewSummary summary;
     const twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
     twin::saveWorld(world, o.output);
@@ -124,6 +129,13 @@ void runModel(const ModelOptions& o) {
     }
   }
 
+  std::size_t unexplained = 0;
+  if (!o.unexplained_points.empty()) {
+    const std::vector<Eigen::Vector3d> points = modeling::unexplainedPoints(result);
+    writePly(o.unexplained_points, points);
+    unexplained = points.size();
+  }
+
   guard.commit();
   if (o.json) {
     nlohmann::json j;
@@ -132,6 +144,7 @@ void runModel(const ModelOptions& o) {
     j["mesh_vertices"] = result.mesh_vertices;
     j["planar_regions"] = result.planar_regions;
     j["quadric_regions"] = result.quadric_regions;
+    if (!o.unexplained_points.empty()) j["unexplained_points"] = unexplained;
     for (const auto& t : result.timings) {
       j["timings_s"][t.stage] = t.seconds;
       j["cpu_timings_s"][t.stage] = t.cpu_seconds;
@@ -170,6 +183,10 @@ void runModel(const ModelOptions& o) {
   }
   std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
               result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());
+  if (!o.unexplained_points.empty()) {
+    std::printf("wrote %zu unexplained scan returns to %s\n", unexplained,
+                o.unexplained_points.c_str());
+  }
 }
 
 void addModelCommand(CLI::App& app) {
@@ -192,6 +209,9 @@ void addModelCommand(CLI::App& app) {
   cmd->add_option("--segmentation", options->segmentation,
                   "Write the quadric region labels as a 16-bit PGM (label + 1, 0 = none; full "
                   "image size) for artisan eval --segmentation");
+  cmd->add_option("--unexplained-points", options->unexplained_points,
+                  "Write the scan returns that no primitive explains as a PLY cloud, for "
+                  "artisan plan --obstacle-points");
   cmd->add_flag("--json", options->json, "Print the result as JSON");
   cmd->add_flag("--timings", options->timings, "Print the CPU and wall time of each stage");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();

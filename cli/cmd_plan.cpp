@@ -1,4 +1,5 @@
-/// `artisan plan world.json --robot R --base x,y,z,yaw --start q --goal q -o path.json`:
+/// `artisan plan world.json --robot R --base x,y,z,yaw --start q --goal q
+///  [--obstacle-points cloud.ply] -o path.json`:
 /// OMPL planning for a robot arm against the world model's FCL collision world.
 ///
 /// Exit codes: 0 a path was found (and written with -o); 2 no path (start or goal in
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "artisan/common/error.h"
+#include "artisan/common/ply_io.h"
 #include "artisan/planning/path_io.h"
 #include "artisan/planning/planner.h"
 #include "artisan/planning/robot_model.h"
@@ -32,6 +34,8 @@ struct PlanOptions {
   std::string output;
   planning::PlannerParams planner;
   twin::CollisionWorldParams collision;
+  std::string obstacle_points;   ///< .ply/.pcd cloud: each point becomes a sphere obstacle
+  double point_radius_m = 0.05;  ///< radius of those spheres
   bool accepted_only = false;
   bool no_simplify = false;
   bool json_output = false;
@@ -44,7 +48,11 @@ Eigen::VectorXd toVector(const std::vector<double>& values) {
 void runPlan(PlanOptions o) {
   const twin::WorldModel world = twin::loadWorld(o.world);
   o.collision.include_candidates = !o.accepted_only;
-  const twin::CollisionWorld collision = twin::buildCollisionWorld(world, o.collision);
+  std::vector<Eigen::Vector3d> points_W;
+  if (!o.obstacle_points.empty()) points_W = readCloudPoints(o.obstacle_points);
+  const twin::CollisionWorld collision =
+      points_W.empty() ? twin::buildCollisionWorld(world, o.collision)
+                       : twin::buildCollisionWorld(world, o.collision, points_W, o.point_radius_m);
 
   planning::RobotModel robot = planning::loadRobot(planning::resolveRobot(o.robot, sourceDir()));
   const auto base = parseNumberList(o.base, 4, "--base");
@@ -62,6 +70,7 @@ void runPlan(PlanOptions o) {
                           {"planner", o.planner.planner},
                           {"seed", o.planner.seed},
                           {"obstacles", collision.size()},
+                          {"obstacle_points", points_W.size()},
                           {"planning_time_s", result.planning_time_s},
                           {"simplification_time_s", result.simplification_time_s}};
     if (result.collision) {
@@ -77,8 +86,12 @@ void runPlan(PlanOptions o) {
     }
     std::printf("%s\n", out.dump(2).c_str());
   } else {
-    std::printf("world: %zu obstacles (%zu quadrics not modelled); robot %s, %zu joints\n",
-                collision.size(), collision.skippedQuadrics(), robot.name().c_str(), robot.dof());
+    std::printf(
+        "world: %zu obstacles (%zu of them points from %s; %zu quadrics not modelled); robot %s, "
+        "%zu joints\n",
+        collision.size(), points_W.size(),
+        o.obstacle_points.empty() ? "no cloud" : o.obstacle_points.c_str(),
+        collision.skippedQuadrics(), robot.name().c_str(), robot.dof());
     if (result.solved()) {
       std::printf("%s\n", result.reason.c_str());
     } else {
@@ -107,6 +120,14 @@ void addPlanCommand(CLI::App& app) {
                   "Robot URDF file, or a bundled robot: arm (6-DOF artisan_arm), planar3")
       ->capture_default_str();
   cmd->add_option("--base", o->base, "Robot base pose in the world: x,y,z (m),yaw (rad)")
+      ->capture_default_str();
+  cmd->add_option("--obstacle-points", o->obstacle_points,
+                  "Point cloud (.ply or .pcd, in the world's frame) whose points are obstacles, "
+                  "e.g. the scan returns no primitive explains (`artisan model "
+                  "--unexplained-points`)");
+  cmd->add_option("--point-radius", o->point_radius_m,
+                  "Radius of the sphere around each obstacle point, metres")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd->add_option("--start", o->start, "Start configuration q1,...,qn (rad)")->required();
   cmd->add_option("--goal", o->goal, "Goal configuration q1,...,qn (rad)")->required();

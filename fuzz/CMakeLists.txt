@@ -21,5 +21,6 @@ endfunction()
 
 artisan_fuzzer(pcd artisan_common)
 artisan_fuzzer(pgm artisan_common)
+artisan_fuzzer(ply artisan_common)
 artisan_fuzzer(scene artisan_scenes)
 artisan_fuzzer(world artisan_fuzz_world_model)

@@ -95,6 +95,21 @@ def pcd_seeds():
           "1 2 3\n4 5 6\n+7 8e-1 inf\n")
 
 
+def ply_seeds():
+    write("ply", "ascii-2.ply",
+          "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+          "property float z\nproperty float intensity\nelement face 1\n"
+          "property list uchar int vertex_indices\nend_header\n1 2 3 0.5\n4 5 6 1\n3 0 1 1\n")
+    h = (b"ply\nformat binary_little_endian 1.0\nelement vertex 2\nproperty float x\n"
+         b"property float y\nproperty float z\nend_header\n")
+    write("ply", "binary-le-2.ply", h + struct.pack("<6f", 1, 2, 3, 4, 5, 6))
+    h = (b"ply\nformat binary_big_endian 1.0\nelement face 1\nproperty list uchar int v\n"
+         b"element vertex 1\nproperty double x\nproperty double y\nproperty double z\n"
+         b"property ushort intensity\nend_header\n")
+    write("ply", "binary-be-faces.ply",
+          h + struct.pack(">B3i", 3, 0, 0, 0) + struct.pack(">3dH", 1.5, 2.5, -3.5, 7))
+
+
 def pgm_seeds():
     write("pgm", "gray8-3x2.pgm", b"P5\n3 2\n255\n" + bytes([0, 1, 2, 3, 254, 255]))
     write("pgm", "gray16-2x2.pgm",
@@ -167,6 +182,7 @@ def world_seeds():
 
 if __name__ == "__main__":
     pcd_seeds()
+    ply_seeds()
     pgm_seeds()
     scene_seeds()
     world_seeds()

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "artisan/common/pcd_io.h"
+#include "artisan/common/ply_io.h"
 #include "artisan/twin/world_model.h"
 #include "hostile.h"
 
@@ -147,6 +148,32 @@ TEST(HostileCli, ScanTakesAnotherScannersGeometry) {
     EXPECT_EQ(b.stderr_text.rfind("artisan: error: ", 0), 0u) << b.stderr_text;
     EXPECT_FALSE(fs::exists(out / "frame-000.pcd"));
   }
+}
+
+// Points from a cloud are obstacles: an empty world with a wall of points between start and
+// goal has no path; without the cloud it has one; a bad cloud is bad input.
+TEST(HostileCli, PlanTakesObstaclePointsFromACloud) {
+  const fs::path dir = scratchDir("cli_cloud");
+  writeBytes(dir / "w.json", R"({"format":"artisan-world","version":1,"primitives":[]})");
+  std::vector<Eigen::Vector3d> wall;
+  for (double x = 0.1; x <= 3.0; x += 0.04)
+    for (double z = -1.0; z <= 1.0; z += 0.04) wall.emplace_back(x, 0.0, z);
+  writePly(dir / "wall.ply", wall);
+  const std::string plan = "plan " + (dir / "w.json").string() + " --robot " +
+                           std::string(ARTISAN_SOURCE_DIR) +
+                           "/robots/planar3.urdf --start=-1,0,0 --goal 1,0,0 --timeout 0.5 -o " +
+                           (dir / "path.json").string();
+  const CliResult free = runCli(plan, dir);
+  EXPECT_EQ(free.exit_code, 0) << free.stderr_text;
+  EXPECT_TRUE(fs::exists(dir / "path.json"));
+  fs::remove(dir / "path.json");
+  const CliResult blocked = runCli(plan + " --obstacle-points " + (dir / "wall.ply").string(), dir);
+  EXPECT_EQ(blocked.exit_code, 2) << blocked.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "path.json"));
+  writeBytes(dir / "bad.ply", "ply\nformat ascii 1.0\nelement vertex 5\nend_header\n");
+  expectBadInput(runCli(plan + " --obstacle-points " + (dir / "bad.ply").string(), dir),
+                 (dir / "bad.ply").string());
+  EXPECT_FALSE(fs::exists(dir / "path.json"));
 }
 
 }  // namespace
