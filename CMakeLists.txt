@@ -89,6 +89,7 @@ add_subdirectory(scenes)
 add_subdirectory(sensorsim)
 add_subdirectory(modeling)
 add_subdirectory(twin)
+add_subdirectory(store)
 add_subdirectory(planning)
 add_subdirectory(cli)
 
