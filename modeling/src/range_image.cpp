@@ -86,6 +86,7 @@ RangeImage averageFrames(const std::vector<OrganizedScan>& frames, const PixelRe
   out.range_m.assign(out.size(), kNaN);
   out.intensity.assign(out.size(), kNaN);
   out.frame_count.assign(out.size(), 0);
+  if (frames.size() >= 2) out.temporal_var_m2.assign(out.size(), kNaN);
 
   const std::size_t n_frames = frames.size();
   const auto min_count = static_cast<std::size_t>(
@@ -162,7 +163,15 @@ RangeImage averageFrames(const std::vector<OrganizedScan>& frames, const PixelRe
         ++kept;
       }
       if (kept < min_count || dsum.norm() <= 0.0) continue;
-      out.range_m[dst] = static_cast<float>(sum / static_cast<double>(kept));
+      const double mean = sum / static_cast<double>(kept);
+      out.range_m[dst] = static_cast<float>(mean);
+      if (kept >= 2 && !out.temporal_var_m2.empty()) {
+        double ss = 0.0;
+        for (const float v : ranges)
+          if (std::abs(v - med) <= gate) ss += (v - mean) * (v - mean);
+        const auto nk = static_cast<double>(kept);
+        out.temporal_var_m2[dst] = static_cast<float>(ss / (nk - 1.0) / nk);
+      }
       out.ray_F[dst] = dsum.normalized().cast<float>();
       out.intensity[dst] =
           icount > 0 ? static_cast<float>(isum / static_cast<double>(icount)) : kNaN;
@@ -301,6 +310,44 @@ NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& 
   return out;
 }
 
+/// The noise of the averaged ranges from the frames' own spread (RangeImage::temporal_var_m2),
+/// per range band: the mean variance of the band's pixels, the top 2% left out (mixed pixels
+/// and flicker at edges). A mean, not a median: a quantised sensor repeats most pixels exactly
+/// and moves a few by a whole step, and only the mean sees that. samples = 0 when the image
+/// has no temporal spread (one frame).
+NoiseEstimate temporalEstimate(const RangeImage& image, const NoiseEstimationParams& params) {
+  NoiseEstimate out;
+  if (image.temporal_var_m2.size() != image.size()) return out;
+  std::vector<std::pair<float, float>> samples;  // (range, variance)
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (image.valid(i) && std::isfinite(image.temporal_var_m2[i]))
+      samples.emplace_back(image.range_m[i], image.temporal_var_m2[i]);
+  }
+  out.samples = samples.size();
+  if (samples.size() < params.min_samples_per_band) return out;
+  std::sort(samples.begin(), samples.end());
+  const std::size_t bands = std::clamp<std::size_t>(samples.size() / params.min_samples_per_band, 1,
+                                                    static_cast<std::size_t>(params.max_bands));
+  std::vector<float> var;
+  for (std::size_t b = 0; b < bands; ++b) {
+    const std::size_t lo = samples.size() * b / bands;
+    const std::size_t hi = samples.size() * (b + 1) / bands;
+    var.clear();
+    for (std::size_t k = lo; k < hi; ++k) var.push_back(samples[k].second);
+    std::sort(var.begin(), var.end());
+    const std::size_t keep = std::max<std::size_t>(1, var.size() * 98 / 100);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < keep; ++k) sum += var[k];
+    const double range_m = samples[(lo + hi) / 2].first;
+    if (!out.band_range_m.empty() && range_m - out.band_range_m.back() < 1e-6) continue;
+    out.band_range_m.push_back(range_m);
+    out.band_sigma_m.push_back(
+        std::max(params.min_sigma_m, std::sqrt(sum / static_cast<double>(keep))));
+  }
+  out.sigma_m = out.band_sigma_m.front();
+  return out;
+}
+
 }  // namespace
 
 NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationParams& params) {
@@ -329,22 +376,29 @@ NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationP
   NoiseEstimate white =
       bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image, params, 0.5, 0.0);
   white.white_sigma_m = white.sigma_m;
-  if (params.correlation_window_px <= 0) return white;
   // Spatially correlated noise (stereo matching windows, Kinect disparity smoothing): the
   // waviness a region's plane sees is larger than the pixel-to-pixel noise. Plane fits over a
   // wider window measure it; each band takes the larger of the two.
-  const int wide = params.correlation_window_px;
+  const int wide = std::max(params.correlation_window_px, 0);
   // The wide windows meet more structure (small steps within the same-surface gate, pipes,
   // gratings) than the small ones: their lower quartile, not their median, so that a cluttered
   // scene's structure does not pass for noise while a stereo surface's waviness (present in
   // every window) still does.
   const NoiseEstimate correlated =
-      bandEstimate(windowFits(image, wide, std::max(params.stride_px, wide / 2 + 1), false, &white),
-                   image, params, 0.25, -0.6745);
-  if (correlated.samples < params.min_samples_per_band) return white;
+      wide > 0 ? bandEstimate(windowFits(image, wide, std::max(params.stride_px, wide / 2 + 1),
+                                         false, &white),
+                              image, params, 0.25, -0.6745)
+               : NoiseEstimate{};
+  const NoiseEstimate temporal = temporalEstimate(image, params);
+  const bool use_correlated = correlated.samples >= params.min_samples_per_band;
+  const bool use_temporal = temporal.samples >= params.min_samples_per_band;
+  if (!use_correlated && !use_temporal) return white;
   for (std::size_t b = 0; b < white.band_range_m.size(); ++b) {
-    white.band_sigma_m[b] =
-        std::max(white.band_sigma_m[b], correlated.sigmaAt(white.band_range_m[b]));
+    const double range_m = white.band_range_m[b];
+    if (use_correlated)
+      white.band_sigma_m[b] = std::max(white.band_sigma_m[b], correlated.sigmaAt(range_m));
+    if (use_temporal)
+      white.band_sigma_m[b] = std::max(white.band_sigma_m[b], temporal.sigmaAt(range_m));
   }
   std::vector<float> per_pixel;
   per_pixel.reserve(image.size());

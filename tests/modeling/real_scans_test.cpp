@@ -40,10 +40,10 @@ void print(const ModelResult& r) {
   for (const auto& t : r.timings) std::printf("  %s: %.0f ms\n", t.stage.c_str(), t.seconds * 1e3);
 }
 
-// TARGET NOT MET (issue 5): measured on the committed chain: table plane 1.08 deg off (target
-// 1 deg); 21 cylinders, the mug split in two (r 4.7-4.8 cm, one axis 4.4 deg from the table
-// normal) instead of one of r 0.0395 m. The false ones are stereo ripples and smeared depth
-// edges fitted on 0.5-1 rad arcs. Enable when it passes.
+// TARGET NOT MET (issue 5): measured on the committed chain (session 2): table plane 2.96 deg
+// off (target 1 deg; 1.08 deg was measured in session 1); 21 cylinders, the mug split in two
+// (r 4.7-4.8 cm, one axis 4.4 deg from the table normal) instead of one of r 0.0395 m. The false
+// ones are stereo ripples and smeared depth edges fitted on 0.5-1 rad arcs. Enable when it passes.
 TEST(RealScans, DISABLED_TableAndMug) {
   const auto file = kRealScans / "pcl-table-mug-stereo" / "table_scene_mug_stereo_textured.pcd";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
@@ -75,10 +75,10 @@ TEST(RealScans, DISABLED_TableAndMug) {
             kMugAxisTolRad);
 }
 
-// TARGET NOT MET (issue 5): measured 37 cylinders on the committed chain (must be 0): the
-// Kinect's depth noise is correlated over more than the 9x9 noise window, so the estimated
-// sigma (0.8 mm) is too small and ripples pass the cylinder-vs-plane test. Enable when it
-// passes.
+// TARGET NOT MET (issue 5): 1 cylinder (r 4.0 cm) on the committed chain (must be 0). It was
+// 37 while the noise came from window fits alone (0.8 mm: the Kinect's disparity steps are
+// flat over any 9x9 window); the frames' own spread now floors it (3.0 mm), leaving 584 planar
+// regions instead of 3116. Enable when it passes.
 TEST(RealScans, DISABLED_KinectFloorSequenceHasNoCylinder) {
   const auto dir = kRealScans / "pcl-kinect-floor-sequence";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << dir << " absent";

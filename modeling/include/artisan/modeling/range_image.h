@@ -56,6 +56,12 @@ struct RangeImage {
   /// Optional per-pixel noise of the averaged ranges, metres (range-dependent sensors); empty
   /// = uniform, the sigma_m passed to each stage. Set by reconstruct from the NoiseEstimate.
   std::vector<float> sigma_px;
+  /// Per pixel, the variance of the averaged range implied by the frames themselves: the
+  /// sample variance of the pixel's kept returns over their count, m^2; NaN with fewer than two
+  /// returns, empty for an image not made by averageFrames. estimateRangeNoise takes it as a
+  /// floor: noise that is correlated in space (a Kinect's disparity steps, stereo matching
+  /// windows) hides from spatial window fits but not from the frame-to-frame spread.
+  std::vector<float> temporal_var_m2;
 
   [[nodiscard]] std::size_t size() const { return static_cast<std::size_t>(width) * height; }
   [[nodiscard]] std::size_t index(int row, int col) const {
