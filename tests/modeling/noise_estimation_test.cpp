@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "artisan/common/organized_scan.h"
 #include "artisan/modeling/range_image.h"
 
 namespace artisan::modeling {
@@ -78,6 +79,43 @@ TEST(NoiseEstimation, RangeDependentNoiseIsResolvedPerBand) {
     EXPECT_NEAR(e.band_sigma_m[b], truth, 0.2 * truth) << "band at " << e.band_range_m[b] << " m";
   }
   EXPECT_NEAR(e.sigmaAt(e.band_range_m.front()), e.band_sigma_m.front(), 1e-12);
+}
+
+// Noise that is smooth in space but changes from frame to frame (here a whole-frame offset
+// along the rays, the extreme of a Kinect's or a stereo rig's correlated error): window fits
+// cannot see it, the frames' spread can. The averaged image's sigma is that spread over
+// sqrt(frames). Deterministic, evenly spread offsets, so the expected value is exact: sample
+// standard deviation 1 cm over 8 frames. (0.11 degrees per pixel, about the Perceptron's
+// 0.23, so the range image of the plane is flat over a 9x9 window.)
+TEST(NoiseEstimation, FrameToFrameSpreadFloorsTheEstimate) {
+  const int size = 128, n_frames = 8;
+  const double spread_m = 0.01, white_m = 0.0005;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<OrganizedScan> frames;
+  for (int k = 0; k < n_frames; ++k) {
+    OrganizedScan scan = OrganizedScan::empty(size, size);
+    // (k - 3.5) over k = 0..7 has sample variance 6.
+    const double shift = spread_m * (k - 3.5) / std::sqrt(6.0);
+    for (int r = 0; r < size; ++r) {
+      for (int c = 0; c < size; ++c) {
+        const Eigen::Vector3d ray =
+            Eigen::Vector3d(1.0, (c - 0.5 * size) / 512.0, (r - 0.5 * size) / 512.0).normalized();
+        const double t = 3.0 / ray.x() + shift + white_m * unit(rng);
+        scan.p_FP[scan.index(r, c)] = (t * ray).cast<float>();
+      }
+    }
+    frames.push_back(std::move(scan));
+  }
+  const RangeImage averaged = averageFrames(frames, {0, 0, size, size}, {});
+  ASSERT_EQ(averaged.temporal_var_m2.size(), averaged.size());
+  const NoiseEstimate e = estimateRangeNoise(averaged, {});
+  const double expected = std::sqrt((spread_m * spread_m + white_m * white_m) / n_frames);
+  EXPECT_NEAR(e.sigma_m, expected, 0.1 * expected);
+  // Without the frames' spread (one averaged image handed in alone) only the white part shows.
+  RangeImage spatial_only = averaged;
+  spatial_only.temporal_var_m2.clear();
+  EXPECT_LT(estimateRangeNoise(spatial_only, {}).sigma_m, 0.3 * expected);
 }
 
 TEST(NoiseEstimation, BadParametersThrow) {
