@@ -15,32 +15,19 @@
 #include <string>
 #include <vector>
 
+#include "../test_files.h"
 #include "artisan/common/organized_scan.h"
 
 namespace artisan::reliability {
 
 namespace fs = std::filesystem;
 
-/// A fresh, empty directory for one test (removed first if a previous run left it). The process
-/// id keeps test runs of two build trees at the same time apart.
+/// A fresh, empty folder for one test, unique per process.
 inline fs::path scratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("artisan_reliability_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test_files::scratchDir("reliability", name);
 }
-
-inline void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  ASSERT_TRUE(out.good()) << path;
-}
-
-inline std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test_files::readBytes;
+using test_files::writeBytes;
 
 /// Every file in `dir`, recursively (to prove no temporary or partial file was left).
 inline std::vector<std::string> listFiles(const fs::path& dir) {

@@ -14,31 +14,19 @@
 #include <limits>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/twin/world_model.h"
 
 namespace artisan::store::testing {
 
 namespace fs = std::filesystem;
 
-/// A fresh, empty folder for one test, unique per process (parallel ctest runs do not collide).
+/// A fresh, empty folder for one test, unique per process.
 inline fs::path scratchDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_store_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return test_files::scratchDir("store", name);
 }
-
-inline void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  ASSERT_TRUE(out.good()) << path;
-}
-
-inline std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test_files::readBytes;
+using test_files::writeBytes;
 
 /// Three primitives, one of each type, with known and unknown (NaN) sigmas and a non-default
 /// status, so that every field of the world format goes through the store.
