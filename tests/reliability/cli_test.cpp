@@ -13,15 +13,6 @@
 namespace artisan::reliability {
 namespace {
 
-/// Exit 1, one line on stderr starting "artisan: error: " and containing `message`.
-void expectBadInput(const CliResult& r, const std::string& message) {
-  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text.rfind("artisan: error: ", 0), 0u) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find(message), std::string::npos) << r.stderr_text;
-  const auto newline = r.stderr_text.find('\n');
-  EXPECT_TRUE(newline == std::string::npos || newline + 1 == r.stderr_text.size()) << r.stderr_text;
-}
-
 TEST(HostileCli, ModelRefusesBadScansAndWritesNothing) {
   const fs::path dir = scratchDir("cli_model");
   const fs::path truncated = dir / "truncated.pcd";

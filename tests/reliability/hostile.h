@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <random>
 #include <string>
 #include <vector>
@@ -97,6 +98,23 @@ inline CliResult runCli(const std::string& args, const fs::path& scratch) {
   result.stderr_text = readBytes(err);
   fs::remove(err);
   return result;
+}
+
+/// Exit `exit_code` and exactly one line on stderr, starting with `prefix` and containing each
+/// of `parts`.
+inline void expectOneLine(const CliResult& r, int exit_code, const std::string& prefix,
+                          std::initializer_list<std::string> parts) {
+  EXPECT_EQ(r.exit_code, exit_code) << r.stderr_text;
+  EXPECT_EQ(r.stderr_text.rfind(prefix, 0), 0u) << r.stderr_text;
+  for (const std::string& part : parts)
+    EXPECT_NE(r.stderr_text.find(part), std::string::npos) << r.stderr_text;
+  const auto newline = r.stderr_text.find('\n');
+  EXPECT_TRUE(newline == std::string::npos || newline + 1 == r.stderr_text.size()) << r.stderr_text;
+}
+
+/// Bad input: exit 1, one line "artisan: error: ..." containing `message`.
+inline void expectBadInput(const CliResult& r, const std::string& message) {
+  expectOneLine(r, 1, "artisan: error: ", {message});
 }
 #endif
 

@@ -19,14 +19,9 @@ extern char** environ;
 namespace artisan::reliability {
 namespace {
 
-/// One line on stderr, starting "artisan: " and containing `reason` and "partial output removed".
+/// Stopped: exit `exit_code`, one line naming `reason` and that partial output was removed.
 void expectStopped(const CliResult& r, int exit_code, const std::string& reason) {
-  EXPECT_EQ(r.exit_code, exit_code) << r.stderr_text;
-  EXPECT_EQ(r.stderr_text.rfind("artisan: ", 0), 0u) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find(reason), std::string::npos) << r.stderr_text;
-  EXPECT_NE(r.stderr_text.find("partial output removed"), std::string::npos) << r.stderr_text;
-  const auto newline = r.stderr_text.find('\n');
-  EXPECT_TRUE(newline == std::string::npos || newline + 1 == r.stderr_text.size()) << r.stderr_text;
+  expectOneLine(r, exit_code, "artisan: ", {reason, "partial output removed"});
 }
 
 TEST(Interrupt, TimeLimitStopsAScanAndRemovesItsFrames) {
