@@ -70,6 +70,7 @@ twin::WorldModel toWorld(const modeling::ModelResult& result,
     wp.source_scans = scans;
     world.primitives.push_back(wp);
   }
+  twin::connectPipes(world);
   return world;
 }
 

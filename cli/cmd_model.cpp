@@ -83,7 +83,8 @@ void runModel(const ModelOptions& o) {
         "--segmentation, --debug-dir and --unexplained-points need frames of one pose (got "
         "several viewpoints)");
     MultiViewSummary summary;
-    const twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
+    twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
+    twin::connectPipes(world);
     twin::saveWorld(world, o.output);
     guard.commit();
     std::printf("%zu views fused into %zu primitives; wrote %s\n", summary.views,
@@ -101,6 +102,7 @@ void runModel(const ModelOptions& o) {
     wp.source_scans = o.scans;
     world.primitives.push_back(std::move(wp));
   }
+  twin::connectPipes(world);
   twin::saveWorld(world, o.output);
 
   if (!o.segmentation.empty()) {
@@ -149,7 +151,10 @@ void runModel(const ModelOptions& o) {
       j["timings_s"][t.stage] = t.seconds;
       j["cpu_timings_s"][t.stage] = t.cpu_seconds;
     }
-    j["primitives"] = nlohmann::json::parse(twin::worldToJsonString(world))["primitives"];
+    const nlohmann::json written = nlohmann::json::parse(twin::worldToJsonString(world));
+    j["primitives"] = written["primitives"];
+    if (written.contains("joints")) j["joints"] = written["joints"];
+    j["pipe_runs"] = modeling::pipeRuns(world.joints);
     for (const auto& r : result.rejected) {
       j["rejected"].push_back({{"region", r.region},
                                {"kind", r.kind},
@@ -180,6 +185,15 @@ void runModel(const ModelOptions& o) {
       std::printf("  %-22s %8.1f ms cpu %8.1f ms wall\n", t.stage.c_str(), t.cpu_seconds * 1e3,
                   t.seconds * 1e3);
     }
+  }
+  for (const auto& run : modeling::pipeRuns(world.joints)) {
+    std::string members;
+    for (const std::string& id : run) members += (members.empty() ? "" : ", ") + id;
+    std::printf("pipe run: %s\n", members.c_str());
+  }
+  for (const modeling::PipeJoint& j : world.joints) {
+    std::printf("  joint %s %s-%s at (%.3f, %.3f, %.3f) m\n", modeling::toString(j.kind).c_str(),
+                j.a.c_str(), j.b.c_str(), j.p_F.x(), j.p_F.y(), j.p_F.z());
   }
   std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
               result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());

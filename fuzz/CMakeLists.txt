@@ -3,10 +3,11 @@
 # Each target feeds arbitrary bytes to one parser: only artisan::Error may come out of it, any
 # other exception, crash, leak or sanitizer report is a bug.
 
-# The world JSON reader is compiled here from its one source file, so that the fuzz build needs
+# The world JSON reader is compiled here from its source file (and the pipe joints it stores), so that the fuzz build needs
 # neither FCL, Bullet nor OSMesa (artisan_twin links them all) and is not broken by edits to the
 # rest of twin/.
-add_library(artisan_fuzz_world_model STATIC ${PROJECT_SOURCE_DIR}/twin/src/world_model.cpp)
+add_library(artisan_fuzz_world_model STATIC ${PROJECT_SOURCE_DIR}/twin/src/world_model.cpp
+  ${PROJECT_SOURCE_DIR}/modeling/src/connectivity.cpp)
 target_include_directories(artisan_fuzz_world_model PUBLIC ${PROJECT_SOURCE_DIR}/twin/include
   ${PROJECT_SOURCE_DIR}/modeling/include)
 target_link_libraries(artisan_fuzz_world_model PUBLIC artisan_common Eigen3::Eigen

@@ -349,11 +349,31 @@ twin::WorldModel Store::loadWorld(std::int64_t world_id) const {
     primitive["status"] = twin::toString(parseStatus(q.text(1), at));
     primitives.push_back(std::move(primitive));
   }
+  // The joints between cylinders (pipe runs) do not change with decisions: they come from the
+  // world as imported.
+  json joints;
+  {
+    Statement w(s.db,
+                "SELECT world_json FROM worlds WHERE id = ? AND length(CAST(world_json AS BLOB)) "
+                "<= ?",
+                kDoing);
+    w.bind(1, world_id);
+    w.bind(2, static_cast<std::int64_t>(s.options.max_world_json_bytes));
+    ARTISAN_THROW_UNLESS(w.step(), where, ": the imported world JSON is over the size limit");
+    json imported;
+    try {
+      imported = json::parse(w.text(0));
+    } catch (const json::exception&) {
+      ARTISAN_THROW(where, ": the imported world JSON is malformed");
+    }
+    if (imported.is_object() && imported.contains("joints")) joints = imported["joints"];
+  }
   t.commit();
-  const json document{{"format", "artisan-world"},
-                      {"version", twin::WorldModel::kFormatVersion},
-                      {"units", "m"},
-                      {"primitives", std::move(primitives)}};
+  json document{{"format", "artisan-world"},
+                {"version", twin::WorldModel::kFormatVersion},
+                {"units", "m"},
+                {"primitives", std::move(primitives)}};
+  if (!joints.is_null()) document["joints"] = std::move(joints);
   // The world file's own reader checks every value, as for a file from disk.
   return twin::worldFromJsonString(document.dump(), where);
 }

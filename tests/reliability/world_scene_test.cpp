@@ -183,5 +183,56 @@ TEST(HostileScene, ScalarWhereAMappingIsExpectedIsAnError) {
   }
 }
 
+// Pipe joints ("joints", twin/world_model.h) must name two different cylinders of the world,
+// a known kind and a finite point.
+TEST(HostileWorld, BadPipeJointsAreOneLineErrors) {
+  const std::string two =
+      kCylinder + "," +
+      R"({"id":"cyl-2","type":"cylinder","radius":0.05,"axis":{"point":[0,0,2],)"
+      R"("direction":[0,0,1]},"extent":[0,1]},)"
+      R"({"id":"pl-1","type":"plane","normal":[0,0,1],"offset":0})";
+  const auto withJoints = [&](const std::string& joints) {
+    return R"({"format":"artisan-world","version":1,"primitives":[)" + two + R"(],"joints":)" +
+           joints + "}";
+  };
+  EXPECT_EQ(
+      twin::worldFromJsonString(
+          withJoints(R"([{"a":"cyl-1","b":"cyl-2","kind":"inline","point":[0,0,1.5]}])"), "w.json")
+          .joints.size(),
+      1u);
+  const BadText cases[] = {
+      {"not an array", withJoints(R"({"a":"cyl-1"})"), "joints: expected an array"},
+      {"missing cylinder",
+       withJoints(R"([{"a":"cyl-1","b":"cyl-9","kind":"tee","point":[0,0,0]}])"),
+       "\"cyl-9\" is not a cylinder of this world"},
+      {"a plane", withJoints(R"([{"a":"pl-1","b":"cyl-2","kind":"tee","point":[0,0,0]}])"),
+       "is not a cylinder"},
+      {"itself", withJoints(R"([{"a":"cyl-1","b":"cyl-1","kind":"inline","point":[0,0,0]}])"),
+       "joined to itself"},
+      {"unknown kind", withJoints(R"([{"a":"cyl-1","b":"cyl-2","kind":"weld","point":[0,0,0]}])"),
+       "expected inline, elbow or tee"},
+      {"non-finite point",
+       withJoints(R"([{"a":"cyl-1","b":"cyl-2","kind":"inline","point":[0,"x",0]}])"),
+       "expected a number"},
+      {"unknown key",
+       withJoints(R"([{"a":"cyl-1","b":"cyl-2","kind":"inline","point":[0,0,0],"r":1}])"),
+       "unknown key 'r'"},
+      {"id not a string", withJoints(R"([{"a":7,"b":"cyl-2","kind":"inline","point":[0,0,0]}])"),
+       "expected a primitive id"},
+  };
+  for (const BadText& c : cases) {
+    SCOPED_TRACE(c.description);
+    try {
+      (void)twin::worldFromJsonString(c.text, "w.json");
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("w.json: ", 0), 0u) << what;
+      EXPECT_NE(what.find(c.message), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace artisan::reliability

@@ -122,6 +122,30 @@ TEST(Store, RoundTripGivesBackTheWorld) {
   EXPECT_TRUE(s.loadWorld(s.importWorld(twin::WorldModel{}, "empty", "")).primitives.empty());
 }
 
+// Pipe joints go through the store with the world and survive decisions.
+TEST(Store, PipeJointsSurviveTheStoreAndDecisions) {
+  const fs::path dir = scratchDir("joints");
+  Store s = Store::open(dir / "cell.db", OpenMode::kCreateIfMissing);
+  twin::WorldModel world = sampleWorld();
+  twin::WorldPrimitive second;
+  for (const auto& p : world.primitives) {
+    if (std::holds_alternative<CylinderPrimitive>(p.primitive.shape)) second = p;
+  }
+  ASSERT_FALSE(second.primitive.id.empty());
+  const std::string first_id = second.primitive.id;
+  second.primitive.id = "cyl-next";
+  world.primitives.push_back(second);
+  world.joints.push_back({first_id, "cyl-next", modeling::PipeJointKind::kTee, {1, 2, 3}});
+  const std::int64_t id = s.importWorld(world, "joints", "mem");
+  s.recordDecision(id, "cyl-next", Status::kRejected, "duplicate", "test");
+  const twin::WorldModel back = s.loadWorld(id);
+  ASSERT_EQ(back.joints.size(), 1u);
+  EXPECT_EQ(back.joints[0].a, first_id);
+  EXPECT_EQ(back.joints[0].b, "cyl-next");
+  EXPECT_EQ(back.joints[0].kind, modeling::PipeJointKind::kTee);
+  EXPECT_EQ(back.joints[0].p_F, Eigen::Vector3d(1, 2, 3));
+}
+
 TEST(Store, NewStoreHasTheVersionedSchema) {
   const fs::path dir = scratchDir("schema");
   const fs::path file = dir / "cell.db";

@@ -64,6 +64,28 @@ TEST(WorldModel, RoundTripsThroughJson) {
   EXPECT_NEAR(p.offset_m, 0.25, kTol);
 }
 
+TEST(WorldModel, PipeJointsRoundTripAndAreFoundByConnectPipes) {
+  WorldModel world = sampleWorld();  // cyl-3 along (0, 0.6, 0.8) and a plane
+  // A second piece of cyl-3's pipe beyond a 10 cm gap: connectPipes finds one inline joint.
+  WorldPrimitive next = world.primitives[0];
+  next.primitive.id = "cyl-4";
+  auto& c = std::get<CylinderPrimitive>(next.primitive.shape);
+  c.extent_min_m = 1.35;
+  c.extent_max_m = 2.5;
+  world.primitives.push_back(next);
+  connectPipes(world);
+  ASSERT_EQ(world.joints.size(), 1u);
+  EXPECT_EQ(world.joints[0].kind, modeling::PipeJointKind::kInline);
+  const WorldModel back = worldFromJsonString(worldToJsonString(world), "mem.json");
+  ASSERT_EQ(back.joints.size(), 1u);
+  EXPECT_EQ(back.joints[0].a, world.joints[0].a);
+  EXPECT_EQ(back.joints[0].b, "cyl-4");
+  EXPECT_EQ(back.joints[0].kind, modeling::PipeJointKind::kInline);
+  EXPECT_NEAR((back.joints[0].p_F - world.joints[0].p_F).norm(), 0.0, 1e-12);
+  // A world without joints writes no "joints" key (files stay as before).
+  EXPECT_EQ(worldToJsonString(sampleWorld()).find("joints"), std::string::npos);
+}
+
 TEST(WorldModel, SaveAndLoadFile) {
   const auto path = std::filesystem::temp_directory_path() / "artisan_world_model_test.json";
   saveWorld(sampleWorld(), path);

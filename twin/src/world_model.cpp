@@ -1,5 +1,6 @@
 #include "artisan/twin/world_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -250,6 +251,16 @@ std::string worldToJsonString(const WorldModel& world) {
   json primitives = json::array();
   for (const auto& p : world.primitives) primitives.push_back(toJson(p));
   j["primitives"] = primitives;
+  if (!world.joints.empty()) {
+    json joints = json::array();
+    for (const modeling::PipeJoint& joint : world.joints) {
+      joints.push_back({{"a", joint.a},
+                        {"b", joint.b},
+                        {"kind", modeling::toString(joint.kind)},
+                        {"point", {joint.p_F.x(), joint.p_F.y(), joint.p_F.z()}}});
+    }
+    j["joints"] = joints;
+  }
   return j.dump(1);
 }
 
@@ -282,12 +293,48 @@ WorldModel worldFromJsonString(const std::string& text, const std::string& file)
   if (auto it = j.find("units"); it != j.end() && *it != "m") {
     r.fail("units", "expected \"m\", got " + brief(*it));
   }
-  r.onlyKeys(j, {"format", "version", "units", "primitives"}, "top level");
+  r.onlyKeys(j, {"format", "version", "units", "primitives", "joints"}, "top level");
   const json& primitives = r.field(j, "primitives", "top level");
   if (!primitives.is_array()) r.fail("primitives", "expected an array");
   WorldModel world;
   for (std::size_t i = 0; i < primitives.size(); ++i) {
     world.primitives.push_back(fromJson(r, primitives[i], "primitives[" + std::to_string(i) + "]"));
+  }
+  if (auto it = j.find("joints"); it != j.end()) {
+    if (!it->is_array()) r.fail("joints", "expected an array");
+    const auto isCylinder = [&](const std::string& id) {
+      return std::any_of(world.primitives.begin(), world.primitives.end(), [&](const auto& p) {
+        return p.primitive.id == id &&
+               std::holds_alternative<modeling::CylinderPrimitive>(p.primitive.shape);
+      });
+    };
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const std::string where = "joints[" + std::to_string(i) + "]";
+      const json& e = (*it)[i];
+      if (!e.is_object()) r.fail(where, "expected an object");
+      r.onlyKeys(e, {"a", "b", "kind", "point"}, where);
+      modeling::PipeJoint joint;
+      for (auto [key, id] : {std::pair{"a", &joint.a}, std::pair{"b", &joint.b}}) {
+        const json& v = r.field(e, key, where);
+        if (!v.is_string()) r.fail(where + "." + key, "expected a primitive id");
+        *id = v.get<std::string>();
+        if (!isCylinder(*id))
+          r.fail(where + "." + key, brief(v) + " is not a cylinder of this world");
+      }
+      if (joint.a == joint.b) r.fail(where, "a cylinder joined to itself");
+      const json& kind = r.field(e, "kind", where);
+      if (kind == "inline") {
+        joint.kind = modeling::PipeJointKind::kInline;
+      } else if (kind == "elbow") {
+        joint.kind = modeling::PipeJointKind::kElbow;
+      } else if (kind == "tee") {
+        joint.kind = modeling::PipeJointKind::kTee;
+      } else {
+        r.fail(where + ".kind", "expected inline, elbow or tee, got " + brief(kind));
+      }
+      joint.p_F = r.vector3(r.field(e, "point", where), where + ".point");
+      world.joints.push_back(std::move(joint));
+    }
   }
   return world;
 }
@@ -298,6 +345,13 @@ WorldModel loadWorld(const std::filesystem::path& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return worldFromJsonString(text.str(), path.string());
+}
+
+void connectPipes(WorldModel& world, const modeling::PipeConnectivityParams& params) {
+  std::vector<modeling::Primitive> primitives;
+  primitives.reserve(world.primitives.size());
+  for (const WorldPrimitive& p : world.primitives) primitives.push_back(p.primitive);
+  world.joints = modeling::findPipeJoints(primitives, params);
 }
 
 void saveWorld(const WorldModel& world, const std::filesystem::path& path) {

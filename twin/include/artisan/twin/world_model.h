@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "artisan/modeling/connectivity.h"
 #include "artisan/modeling/primitive.h"
 
 namespace artisan::twin {
@@ -22,7 +23,14 @@ struct WorldPrimitive {
 struct WorldModel {
   static constexpr int kFormatVersion = 1;
   std::vector<WorldPrimitive> primitives;
+  /// How the cylinders join (pipe runs, modeling/connectivity.h); JSON "joints", optional.
+  /// Each names two cylinders of `primitives`.
+  std::vector<modeling::PipeJoint> joints;
 };
+
+/// Finds the joints between the world's cylinders (modeling::findPipeJoints) and stores them in
+/// world.joints, replacing any there.
+void connectPipes(WorldModel& world, const modeling::PipeConnectivityParams& params = {});
 
 /// Reads a world JSON file; throws artisan::Error naming the file and the problem on any
 /// malformed, unknown-version, NaN or out-of-range content.
