@@ -112,6 +112,80 @@ double visibleArc(const std::vector<Eigen::Vector3d>& points, const CylinderMode
   return 2 * std::numbers::pi - max_gap;
 }
 
+/// RMS distance of the points, in the cross-section of `cyl` (the plane perpendicular to its
+/// axis), from the best pair of lines meeting along the ordering by angle about the axis: the
+/// cross-section of two planes meeting at a corner (a box's or an I-beam's edge), the rival of
+/// the cylinder's arc. NaN with fewer than 10 points.
+double cornerCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
+                             const CylinderPrimitive& cyl) {
+  constexpr std::size_t kMinSide = 5;
+  if (pts.size() < 2 * kMinSide) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d d = cyl.axis_direction_F;
+  const Eigen::Vector3d e1 = perpendicular(d);
+  const Eigen::Vector3d e2 = d.cross(e1);
+  struct Sample {
+    double angle;
+    Eigen::Vector2d uv;
+  };
+  std::vector<Sample> samples;
+  samples.reserve(pts.size());
+  for (const Eigen::Vector3d& p : pts) {
+    const Eigen::Vector3d q = p - cyl.axis_point_F;
+    const Eigen::Vector2d uv(q.dot(e1), q.dot(e2));
+    samples.push_back({std::atan2(uv.y(), uv.x()), uv});
+  }
+  // Order along the arc: start at the largest angular gap so that the arc does not wrap.
+  std::sort(samples.begin(), samples.end(),
+            [](const Sample& a, const Sample& b) { return a.angle < b.angle; });
+  std::size_t start = 0;
+  double widest = 2 * 3.14159265358979323846 - (samples.back().angle - samples.front().angle);
+  for (std::size_t i = 1; i < samples.size(); ++i) {
+    const double gap = samples[i].angle - samples[i - 1].angle;
+    if (gap > widest) {
+      widest = gap;
+      start = i;
+    }
+  }
+  std::rotate(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(start), samples.end());
+  // Prefix moments of the 2-D points: the line fit's residual of any run is the smaller
+  // eigenvalue of its scatter matrix.
+  const std::size_t n = samples.size();
+  const Eigen::Vector2d centre = samples[n / 2].uv;  // conditioning
+  std::vector<Eigen::Matrix<double, 6, 1>> prefix(n + 1, Eigen::Matrix<double, 6, 1>::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d p = samples[i].uv - centre;
+    Eigen::Matrix<double, 6, 1> m;
+    m << 1.0, p.x(), p.y(), p.x() * p.x(), p.x() * p.y(), p.y() * p.y();
+    prefix[i + 1] = prefix[i] + m;
+  }
+  const auto lineSse = [&](std::size_t lo, std::size_t hi) {
+    const Eigen::Matrix<double, 6, 1> m = prefix[hi] - prefix[lo];
+    const double w = m[0];
+    const double mx = m[1] / w, my = m[2] / w;
+    const double sxx = m[3] - w * mx * mx, sxy = m[4] - w * mx * my, syy = m[5] - w * my * my;
+    const double half_trace = 0.5 * (sxx + syy);
+    const double det = sxx * syy - sxy * sxy;
+    return std::max(0.0, half_trace - std::sqrt(std::max(0.0, half_trace * half_trace - det)));
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = kMinSide; k + kMinSide <= n; ++k)
+    best = std::min(best, lineSse(0, k) + lineSse(k, n));
+  return std::sqrt(best / static_cast<double>(n));
+}
+
+/// RMS of |distance to the axis| - radius: the cylinder's residual in the same (orthogonal,
+/// cross-section) terms as cornerCrossSectionRms.
+double cylinderCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
+                               const CylinderPrimitive& cyl) {
+  double ss = 0.0;
+  for (const Eigen::Vector3d& p : pts) {
+    const Eigen::Vector3d q = p - cyl.axis_point_F;
+    const double rho = (q - q.dot(cyl.axis_direction_F) * cyl.axis_direction_F).norm();
+    ss += (rho - cyl.radius_m) * (rho - cyl.radius_m);
+  }
+  return std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, pts.size())));
+}
+
 CylinderFitResult reject(std::string reason) {
   CylinderFitResult r;
   r.reason = std::move(reason);
@@ -432,6 +506,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                        params.min_radius_m, ", ", params.max_radius_m);
   ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
                        "extraction: sigma_m must be > 0, got ", sigma_m);
+  ARTISAN_THROW_UNLESS(params.min_cylinder_gain > 0 && params.max_corner_gain > 0,
+                       "extraction: min_cylinder_gain and max_corner_gain must be > 0, got ",
+                       params.min_cylinder_gain, ", ", params.max_corner_gain);
   Extraction out;
   std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());
@@ -536,6 +613,28 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       cyl.reason = "a plane explains the points as well: cylinder rms " + format(cyl.rms_m) +
                    " m vs plane rms " + format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) +
                    " m (gain " + format(gain) + ")";
+    }
+    if (cyl.ok) {
+      // A box's or an I-beam's edge seen obliquely (two planes at a corner, smoothed) passes
+      // for an arc. The cylinder is rejected when the corner explains its points
+      // significantly better, in the same cross-section terms and against the same noise.
+      const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
+      const double corner_rms = cornerCrossSectionRms(fit_pts, cyl.cylinder);
+      const double arc_rms = cylinderCrossSectionRms(fit_pts, cyl.cylinder);
+      const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
+      const double corner_gain = static_cast<double>(fit_pts.size()) *
+                                 (arc_rms * arc_rms - corner_rms * corner_rms) /
+                                 std::max(ref2, 1e-18);
+      // Only an arc that leaves structure (residuals above the noise) can lose to the corner:
+      // where both fit within the noise, the corner's extra freedom has only fitted noise.
+      if (std::isfinite(corner_rms) && arc_rms > cmp_sigma_m &&
+          corner_gain > params.max_corner_gain) {
+        cyl.ok = false;
+        cyl.reason = "two planes meeting at a corner explain the points better: corner rms " +
+                     format(corner_rms) + " m vs cylinder rms " + format(arc_rms) +
+                     " m across the axis, noise " + format(cmp_sigma_m) + " m (gain " +
+                     format(corner_gain) + ")";
+      }
     }
     if (cyl.ok && use_raw) {
       // The paper's estimate comes from the segmented (smoothed) points it merged.

@@ -41,7 +41,8 @@ void print(const ModelResult& r) {
 }
 
 // TARGET NOT MET (issue 5): measured on the committed chain (session 2): table plane 2.96 deg
-// off (target 1 deg; 1.08 deg was measured in session 1); 21 cylinders, the mug split in two
+// off (target 1 deg; 1.08 deg was measured in session 1); 12 cylinders (21 before the corner
+// test), the mug split in two
 // (r 4.7-4.8 cm, one axis 4.4 deg from the table normal) instead of one of r 0.0395 m. The false
 // ones are stereo ripples and smeared depth edges fitted on 0.5-1 rad arcs. Enable when it passes.
 TEST(RealScans, DISABLED_TableAndMug) {

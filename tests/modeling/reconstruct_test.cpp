@@ -125,6 +125,33 @@ TEST(Reconstruct, TwoPlanesAtACrease) {
   }
 }
 
+// The edge of a square post (an I-beam flange, a skid) seen at 45 degrees: two 12 cm faces
+// meeting at 90 degrees, 8 m away, 2 cm noise, 16 frames. Smoothed, the narrow V passes for an
+// arc; without the corner test (max_corner_gain out of reach) this scan gives one false
+// cylinder, and IODOX from `west` gave 7 along its columns. Still failing (issue 5): the same
+// edge at 4 cm noise, 5 or 11 m away.
+TEST(Reconstruct, NarrowBoxEdgeIsNotAPipe) {
+  const Eigen::Vector3d corner(8.0, 0, 0);
+  const Eigen::Vector3d d1 = Eigen::Vector3d(1, -1, 0).normalized();  // along face 1, away
+  const Eigen::Vector3d d2 = Eigen::Vector3d(1, 1, 0).normalized();   // along face 2, away
+  const double half_width = 0.06, half_height = 1.0;
+  Scene scene;
+  scene.rectangles.push_back(
+      {corner + half_width * d1, d1, Eigen::Vector3d::UnitZ(), half_width, half_height});
+  scene.rectangles.push_back(
+      {corner + half_width * d2, d2, Eigen::Vector3d::UnitZ(), half_width, half_height});
+  // A wall behind, so that the post is an island in the scan, as in a cell.
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(11, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 3.0, 3.0});
+  const auto frames = testing::scanFrames(scene, smallScanner(0.02), kPaperFrames, 8);
+  const ModelResult r = reconstruct(frames, {});
+  EXPECT_TRUE(cylinders(r).empty()) << "a box edge is not a pipe";
+  ReconstructionParams no_corner_test;
+  no_corner_test.extraction.max_corner_gain = 1e300;
+  std::printf("without the corner test: %zu cylinder(s)\n",
+              cylinders(reconstruct(frames, no_corner_test)).size());
+}
+
 TEST(Reconstruct, CylinderSeenFromOneSide) {
   Scene scene;
   scene.rectangles.push_back(

@@ -50,6 +50,12 @@ struct ExtractionParams {
   /// with 2 extra parameters under the plane hypothesis; the noise bound keeps a cylinder fitted
   /// into correlated noise from looking significant) must exceed this. Range > 0. Default 30.
   double min_cylinder_gain = 30.0;
+  /// ... and not explained significantly better by two planes meeting at a corner (a box's or
+  /// an I-beam's edge seen obliquely), compared in the cylinder's cross-section: the cylinder
+  /// is rejected when its own cross-section RMS is above the region noise and
+  /// n (rms_arc^2 - rms_corner^2) / s^2, s = max(rms_corner, region noise), exceeds this.
+  /// Range > 0. Default 30 (the same significance as min_cylinder_gain).
+  double max_corner_gain = 30.0;
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
   double max_plane_rms_sigma = 2.0;
