@@ -3,11 +3,20 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "artisan/common/error.h"
 
 namespace artisan::planning {
 namespace {
+
+/// Test time budgets are multiplied by $ARTISAN_TEST_TIME_SCALE (default 1; scripts/
+/// ci-sanitizers sets it for builds that run several times slower).
+double testTimeScale() {
+  const char* text = std::getenv("ARTISAN_TEST_TIME_SCALE");
+  const double scale = text != nullptr ? std::atof(text) : 1.0;
+  return scale >= 1.0 ? scale : 1.0;
+}
 
 std::string robotFile(const std::string& name) {
   return std::string(ARTISAN_SOURCE_DIR) + "/robots/" + name;
@@ -197,7 +206,9 @@ TEST(Planner, EveryPlannerSolvesThePipeProblem) {
   for (const std::string& name : plannerNames()) {
     PlannerParams params;
     params.planner = name;
-    params.timeout_s = 1.0;  // optimizing planners (RRTstar, PRM, BITstar) use all of it
+    // A budget, not a speed assertion: optimizing planners (RRTstar, PRM, BITstar) use all of
+    // it. Sanitizer builds run 3-5x slower and scale it (ARTISAN_TEST_TIME_SCALE).
+    params.timeout_s = 1.0 * testTimeScale();
     params.seed = 3;
     const PlanResult result = plan(problem.robot, problem.world, problem.request, params);
     ASSERT_TRUE(result.solved()) << name << ": " << result.reason;
