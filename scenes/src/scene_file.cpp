@@ -612,7 +612,11 @@ const SensorPose& findSensorPose(const Scene& scene, const std::string& name) {
                 joinNames(names), ")");
 }
 
-Scene parseScene(const std::string& yaml_text, const std::filesystem::path& origin) {
+Scene parseScene(const std::string& yaml_text, const std::filesystem::path& origin,
+                 const SceneLimits& limits) {
+  ARTISAN_THROW_UNLESS(yaml_text.size() <= limits.max_file_bytes, origin.string(), ": scene of ",
+                       yaml_text.size(), " bytes is over the limit of ", limits.max_file_bytes,
+                       " bytes");
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -621,19 +625,34 @@ Scene parseScene(const std::string& yaml_text, const std::filesystem::path& orig
                   ": YAML syntax error: ", e.msg);
   }
   Parser parser(origin.string(), origin.parent_path());
+  Scene scene;
   try {
-    return parser.parse(root);
+    scene = parser.parse(root);
   } catch (const YAML::Exception& e) {
     ARTISAN_THROW(origin.string(), ":", e.mark.line + 1, ":", e.mark.column + 1, ": ", e.msg);
   }
+  ARTISAN_THROW_UNLESS(scene.objects.size() <= limits.max_objects, origin.string(), ": ",
+                       scene.objects.size(), " objects, over the limit of ", limits.max_objects);
+  std::size_t triangles = 0;
+  for (const Object& object : scene.objects) {
+    if (const auto* mesh = std::get_if<TriangleMesh>(&object.shape))
+      triangles += mesh->triangles.size();
+  }
+  ARTISAN_THROW_UNLESS(triangles <= limits.max_mesh_triangles, origin.string(), ": ", triangles,
+                       " mesh triangles, over the limit of ", limits.max_mesh_triangles);
+  return scene;
 }
 
-Scene loadScene(const std::filesystem::path& path) {
+Scene loadScene(const std::filesystem::path& path, const SceneLimits& limits) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  ARTISAN_THROW_UNLESS(ec || size <= limits.max_file_bytes, path.string(), ": scene file of ", size,
+                       " bytes is over the limit of ", limits.max_file_bytes, " bytes");
   std::ifstream in(path);
   ARTISAN_THROW_UNLESS(in.good(), path.string(), ": cannot open the scene file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScene(text.str(), path);
+  return parseScene(text.str(), path, limits);
 }
 
 std::string sceneToYaml(const Scene& scene, const std::filesystem::path& directory) {

@@ -183,6 +183,57 @@ TEST(HostileScene, ScalarWhereAMappingIsExpectedIsAnError) {
   }
 }
 
+// Scenes past the size limits (scenes::SceneLimits) are refused before the scanner sees them.
+TEST(HostileScene, ScenesPastTheSizeLimitsAreRefused) {
+  std::string text = "format: artisan-scene\nversion: 1\nobjects:\n";
+  for (int i = 0; i < 5; ++i)
+    text += "  - {name: s" + std::to_string(i) + ", shape: {type: sphere, radius: 1}}\n";
+  EXPECT_EQ(scenes::parseScene(text, "/nonexistent/s.yaml").objects.size(), 5u);
+  const auto expectRefused = [&](const scenes::SceneLimits& limits, const std::string& message) {
+    try {
+      (void)scenes::parseScene(text, "/nonexistent/s.yaml", limits);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("/nonexistent/s.yaml: ", 0), 0u) << what;
+      EXPECT_NE(what.find(message), std::string::npos) << what;
+    }
+  };
+  scenes::SceneLimits few_objects;
+  few_objects.max_objects = 4;
+  expectRefused(few_objects, "5 objects, over the limit of 4");
+  scenes::SceneLimits small_file;
+  small_file.max_file_bytes = 100;
+  expectRefused(small_file, "over the limit of 100 bytes");
+  // The file is measured before it is read.
+  const fs::path dir = scratchDir("scene_limits");
+  // Mesh triangles count over every mesh object: a square of 2 triangles, twice.
+  writeBytes(dir / "square.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  const std::string meshes =
+      "format: artisan-scene\nversion: 1\nobjects:\n"
+      "  - {name: a, shape: {type: mesh, path: square.obj}}\n"
+      "  - {name: b, shape: {type: mesh, path: square.obj}}\n";
+  writeBytes(dir / "meshes.yaml", meshes);
+  scenes::SceneLimits few_triangles;
+  few_triangles.max_mesh_triangles = 3;
+  EXPECT_EQ(scenes::loadScene(dir / "meshes.yaml").objects.size(), 2u);
+  try {
+    (void)scenes::loadScene(dir / "meshes.yaml", few_triangles);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("4 mesh triangles, over the limit of 3"),
+              std::string::npos)
+        << e.what();
+  }
+  writeBytes(dir / "big.yaml", text);
+  try {
+    (void)scenes::loadScene(dir / "big.yaml", small_file);
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.yaml: scene file of"), std::string::npos) << e.what();
+  }
+}
+
 // Pipe joints ("joints", twin/world_model.h) must name two different cylinders of the world,
 // a known kind and a finite point.
 TEST(HostileWorld, BadPipeJointsAreOneLineErrors) {

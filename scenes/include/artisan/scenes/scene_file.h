@@ -16,13 +16,25 @@ namespace artisan::scenes {
 /// The scene file version this build reads and writes.
 inline constexpr int kSceneFormatVersion = 1;
 
+/// Size limits on a scene: a scene past them is refused with a message naming the limit, so a
+/// hostile or mistaken file cannot make the scanner or the truth check allocate without bound.
+struct SceneLimits {
+  /// Largest scene file, bytes. Default 64 MiB (the IODOX cell is 120 kB).
+  std::size_t max_file_bytes = std::size_t{64} << 20;
+  /// Most objects. Default 100,000 (a cell of 310 objects is typical).
+  std::size_t max_objects = 100'000;
+  /// Most mesh triangles over all mesh objects. Default 20 million.
+  std::size_t max_mesh_triangles = 20'000'000;
+};
+
 /// Reads a scene file. Meshes are loaded through assimp relative to the file's directory.
 /// Groups are flattened: each Object gets its group path and its composed pose X_WO.
-Scene loadScene(const std::filesystem::path& path);
+Scene loadScene(const std::filesystem::path& path, const SceneLimits& limits = {});
 
 /// Parses scene text; `origin` names the text in messages and is the directory against which
 /// mesh paths are resolved (its parent directory).
-Scene parseScene(const std::string& yaml_text, const std::filesystem::path& origin);
+Scene parseScene(const std::string& yaml_text, const std::filesystem::path& origin,
+                 const SceneLimits& limits = {});
 
 /// Writes a scene file (to a temporary file beside `path`, then renamed over it). Objects are
 /// written in world poses under groups rebuilt from their group paths; mesh paths are written
