@@ -79,18 +79,22 @@ void runEval(const EvalOptions& o) {
   out["false_cylinders"] = false_ids;
 
   if (!o.json_output) {
-    std::printf("%-24s %-8s %8s %8s %9s %9s %9s %9s\n", "object", "role", "true cm", "found",
-                "radius cm", "err mm", "axis deg", "off mm");
+    // "pixels": how many pixels of the label image the object covers (- without one): a
+    // pipe a few pixels across cannot be told from a plane, whatever the algorithm.
+    std::printf("%-24s %-8s %8s %7s %8s %9s %9s %9s %9s\n", "object", "role", "true cm", "pixels",
+                "found", "radius cm", "err mm", "axis deg", "off mm");
     for (const auto& m : report.cylinders) {
       if (!m.visible) continue;
+      const std::string pixels = m.visible_pixels >= 0 ? std::to_string(m.visible_pixels) : "-";
       if (m.primitive >= 0) {
-        std::printf("%-24s %-8s %8.2f %8s %9.2f %+9.1f %9.2f %9.1f\n", m.truth_name.c_str(),
-                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, m.primitive_id.c_str(),
-                    100 * m.radius_m, 1000 * m.radius_error_m, m.axis_angle_error_rad * 180 / M_PI,
-                    1000 * m.axis_offset_m);
+        std::printf("%-24s %-8s %8.2f %7s %8s %9.2f %+9.1f %9.2f %9.1f\n", m.truth_name.c_str(),
+                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, pixels.c_str(),
+                    m.primitive_id.c_str(), 100 * m.radius_m, 1000 * m.radius_error_m,
+                    m.axis_angle_error_rad * 180 / M_PI, 1000 * m.axis_offset_m);
       } else {
-        std::printf("%-24s %-8s %8.2f %8s\n", m.truth_name.c_str(),
-                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, "missed");
+        std::printf("%-24s %-8s %8.2f %7s %8s\n", m.truth_name.c_str(),
+                    scenes::toString(m.role).c_str(), 100 * m.true_radius_m, pixels.c_str(),
+                    "missed");
       }
     }
     std::printf("cylinders: %d of %d %s found, %zu false\n", report.true_cylinders_found,
