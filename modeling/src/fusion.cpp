@@ -75,7 +75,10 @@ bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionPar
   const double offset_b = dot >= 0 ? b.offset_m : -b.offset_m;
   if (std::abs(a.offset_m - offset_b) > p.max_plane_offset_m) return false;
   if (a.boundary_F.empty() || b.boundary_F.empty()) return false;
-  const auto [u, v] = planeBasis(a.normal_F);
+  // Named copies, not structured bindings: clang 14 (Debian 12) cannot capture bindings in a
+  // lambda, and the sanitizer builds use clang.
+  const auto basis = planeBasis(a.normal_F);
+  const Eigen::Vector3d u = basis.first, v = basis.second;
   const auto box = [&](const std::vector<Eigen::Vector3d>& pts) {
     Eigen::AlignedBox2d bx;
     for (const auto& q : pts) bx.extend(Eigen::Vector2d(q.dot(u), q.dot(v)));

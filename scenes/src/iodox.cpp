@@ -576,8 +576,12 @@ class Builder {
     // Equipment sits on a coarse grid (so that paired nozzles are aligned or well apart, which
     // square-cornered routing needs); the seed varies sizes, routing orders and the layout's
     // rotation about the cell centre.
-    Tank t1 = addTank("tank-1", {0.28 * W, 0.70 * D}, 1, 0.5 * vary(0.1),
-                      std::min(1.9 * vary(0.05), H - 0.5));
+    // Random draws go into named values first: the order of evaluation of function arguments
+    // is unspecified (g++ and clang++ differ), and a seed must give one scene everywhere.
+    // Height before radius: the order the committed iodox.yaml was generated in.
+    const double t1_height = std::min(1.9 * vary(0.05), H - 0.5);
+    const double t1_radius = 0.5 * vary(0.1);
+    Tank t1 = addTank("tank-1", {0.28 * W, 0.70 * D}, 1, t1_radius, t1_height);
     const Eigen::Vector3d pump_c(0.68 * W, 0.26 * D, 0.0);
     std::vector<int> pump;
     const std::string pg = "equipment/pump-1";
@@ -612,10 +616,13 @@ class Builder {
                                 Eigen::Vector3d::UnitZ(),
                                 discharge_top - Eigen::Vector3d(0, 0, 0.02), pump};
     // Story 2 and 3 vessels, standing on the grating.
-    Tank t2 = addTank("tank-2", {0.70 * W, 0.70 * D}, 2, 0.42 * vary(0.1), 1.4 * vary(0.1));
+    const double t2_height = 1.4 * vary(0.1);
+    const double t2_radius = 0.42 * vary(0.1);
+    Tank t2 = addTank("tank-2", {0.70 * W, 0.70 * D}, 2, t2_radius, t2_height);
     const int top_story = p_.stories;
-    Tank t3 = addTank("tank-3", {0.28 * W, 0.28 * D}, top_story, 0.35 * vary(0.1),
-                      std::min(1.2 * vary(0.1), H - 0.8));
+    const double t3_height = std::min(1.2 * vary(0.1), H - 0.8);
+    const double t3_radius = 0.35 * vary(0.1);
+    Tank t3 = addTank("tank-3", {0.28 * W, 0.28 * D}, top_story, t3_radius, t3_height);
     // Control boxes on column flanges.
     const double col_face = 0.5 * kColumnW8x31.depth_m;
     const int cb1 = addBox("control-box-1", "equipment/control-box-1", Role::kControlBox, kCabinet,
