@@ -28,6 +28,25 @@ struct BadText {
   const char* message;
 };
 
+/// Each text is refused by the world reader with one short line "w.json: ..." naming its
+/// problem.
+template <std::size_t N>
+void expectWorldErrors(const BadText (&cases)[N]) {
+  for (const BadText& c : cases) {
+    SCOPED_TRACE(c.description);
+    try {
+      (void)twin::worldFromJsonString(c.text, "w.json");
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("w.json: ", 0), 0u) << what;
+      EXPECT_NE(what.find(c.message), std::string::npos) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      EXPECT_LT(what.size(), 400u) << what;
+    }
+  }
+}
+
 TEST(HostileWorld, MalformedWorldFilesAreOneLineErrors) {
   std::string deep(100000, '[');
   const BadText cases[] = {
@@ -85,19 +104,7 @@ TEST(HostileWorld, MalformedWorldFilesAreOneLineErrors) {
              std::string(5000, ']') + R"(,"axis":{}})"),
        "expected a number, got an array of 1"},
   };
-  for (const BadText& c : cases) {
-    SCOPED_TRACE(c.description);
-    try {
-      (void)twin::worldFromJsonString(c.text, "w.json");
-      ADD_FAILURE() << "accepted";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind("w.json: ", 0), 0u) << what;
-      EXPECT_NE(what.find(c.message), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-      EXPECT_LT(what.size(), 400u) << what;
-    }
-  }
+  expectWorldErrors(cases);
 }
 
 TEST(HostileWorld, MissingWorldFileNamesIt) {
@@ -271,18 +278,7 @@ TEST(HostileWorld, BadPipeJointsAreOneLineErrors) {
       {"id not a string", withJoints(R"([{"a":7,"b":"cyl-2","kind":"inline","point":[0,0,0]}])"),
        "expected a primitive id"},
   };
-  for (const BadText& c : cases) {
-    SCOPED_TRACE(c.description);
-    try {
-      (void)twin::worldFromJsonString(c.text, "w.json");
-      ADD_FAILURE() << "accepted";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind("w.json: ", 0), 0u) << what;
-      EXPECT_NE(what.find(c.message), std::string::npos) << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
-  }
+  expectWorldErrors(cases);
 }
 
 }  // namespace
