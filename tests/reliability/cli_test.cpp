@@ -105,10 +105,7 @@ TEST(HostileCli, WorldFromANewerVersionIsRefused) {
 
 TEST(HostileCli, UnreachableGoalIsExitTwoWithAReasonAndNoPathFile) {
   const fs::path dir = scratchDir("cli_unreachable");
-  writeBytes(dir / "w.json",
-             R"({"format":"artisan-world","version":1,"primitives":[{"id":"wall-1",)"
-             R"("type":"plane","normal":[0,1,0],"offset":0,"status":"accepted",)"
-             R"("boundary":[[0.1,0,-1],[3,0,-1],[3,0,1],[0.1,0,1]]}]})");
+  writeBytes(dir / "w.json", kWallAcrossThePlanarArmWorld);
   const std::string args = "plan " + (dir / "w.json").string() + " --robot " +
                            std::string(ARTISAN_SOURCE_DIR) +
                            "/robots/planar3.urdf --start=-1,0,0 --goal 1,0,0 --timeout 0.5 -o " +

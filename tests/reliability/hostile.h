@@ -81,6 +81,13 @@ inline OrganizedScan wallScan(int size, double sigma_m, unsigned seed) {
   return wallScan(size, sigma_m, seed, [](int, int) { return true; });
 }
 
+/// A world of one accepted plane, the wall y = 0 for x in [0.1, 3], z in [-1, 1]: it separates
+/// planar3's start -1,0,0 from its goal 1,0,0 (robots/planar3.urdf), so no path exists.
+inline const std::string kWallAcrossThePlanarArmWorld =
+    R"({"format":"artisan-world","version":1,"primitives":[{"id":"wall-1",)"
+    R"("type":"plane","normal":[0,1,0],"offset":0,"status":"accepted",)"
+    R"("boundary":[[0.1,0,-1],[3,0,-1],[3,0,1],[0.1,0,1]]}]})";
+
 #ifdef ARTISAN_CLI
 struct CliResult {
   int exit_code = -1;

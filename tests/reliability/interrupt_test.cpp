@@ -46,10 +46,7 @@ TEST(Interrupt, TimeLimitStopsAScanAndRemovesItsFrames) {
 
 TEST(Interrupt, TimeLimitStopsPlanningBeforeItsOwnBudget) {
   const fs::path dir = scratchDir("timeout_plan");
-  writeBytes(dir / "w.json",
-             R"({"format":"artisan-world","version":1,"primitives":[{"id":"wall-1",)"
-             R"("type":"plane","normal":[0,1,0],"offset":0,"status":"accepted",)"
-             R"("boundary":[[0.1,0,-1],[3,0,-1],[3,0,1],[0.1,0,1]]}]})");
+  writeBytes(dir / "w.json", kWallAcrossThePlanarArmWorld);
   const auto t0 = std::chrono::steady_clock::now();
   const CliResult r =
       runCli("--time-limit 1 plan " + (dir / "w.json").string() + " --robot " +
