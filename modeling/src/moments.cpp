@@ -33,6 +33,30 @@ double smallestEigenvalueSymmetric3(const Eigen::Matrix3d& a) {
   return q + 2.0 * p * std::cos(phi + 2.0 * std::numbers::pi / 3.0);
 }
 
+double smallestEigenvalueSymmetric3(double a00, double a01, double a02, double a11, double a12,
+                                    double a22) {
+  // det(x I - A) = x^3 - c2 x^2 + c1 x - c0.
+  const double m00 = a11 * a22 - a12 * a12;
+  const double c2 = a00 + a11 + a22;
+  const double c1 = m00 + (a00 * a22 - a02 * a02) + (a00 * a11 - a01 * a01);
+  const double c0 = a00 * m00 - a01 * (a01 * a22 - a12 * a02) + a02 * (a01 * a12 - a11 * a02);
+  if (c2 > 0.0 && c1 > 0.0 && c0 > 0.0) {
+    // All roots positive (no sign change in det(-x I - A)): left of the smallest root the
+    // polynomial is negative, increasing and concave, so Newton from 0 never overshoots.
+    double x = 0.0;
+    for (int iteration = 0; iteration < 12; ++iteration) {
+      const double f = ((x - c2) * x + c1) * x - c0;
+      const double df = (3.0 * x - 2.0 * c2) * x + c1;
+      const double step = -f / df;
+      if (!(step > 1e-15 * x)) return step > 0.0 ? x + step : x;  // converged (or rounding)
+      x += step;
+    }
+  }
+  Eigen::Matrix3d a;
+  a << a00, a01, a02, a01, a11, a12, a02, a12, a22;
+  return smallestEigenvalueSymmetric3(a);
+}
+
 double PlaneMoments::fitError() const {
   if (w < 3.0) return 0.0;
   return std::max(0.0, smallestEigenvalueSymmetric3(scatter()));

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -30,57 +31,183 @@ struct QueueEntry {
 };
 using MinQueue = std::priority_queue<QueueEntry, std::vector<QueueEntry>, std::greater<>>;
 
-/// The version pair of the newest queue entry of each region pair (open addressing, linear
-/// probing, keys never removed). The planar queue starts with one entry per mesh edge, so two
-/// regions sharing a boundary of k edges hold k entries; without this record each of them would
-/// be re-evaluated and re-pushed when popped stale (the former 926k pops / 670k re-pushes for
-/// 65.5k merges on 256 x 256). With it, a stale entry is dropped when an entry of the same pair
-/// at the current versions is already queued.
+/// (cost, a, b) lexicographic: the order in which the planar queue pops its entries.
+bool popsBefore(const QueueEntry& x, const QueueEntry& y) {
+  if (x.cost != y.cost) return x.cost < y.cost;
+  if (x.a != y.a) return x.a < y.a;
+  return x.b < y.b;
+}
+
+/// Order-preserving map of a double (not NaN) to an unsigned integer; -0 and +0 compare equal
+/// as doubles, so both map to +0.
+std::uint64_t orderBits(double x) {
+  const auto u = std::bit_cast<std::uint64_t>(x == 0.0 ? 0.0 : x);
+  return (u >> 63) != 0 ? ~u : u | (std::uint64_t{1} << 63);
+}
+
+/// A radix heap (Ahuja, Mehlhorn, Orlin and Tarjan 1990) over the 128-bit key (cost, a, b),
+/// which pops exactly in popsBefore order. It needs every pushed key to be at least the last
+/// minimum it found (a monotone queue): the planar merge pushes only entries costlier than the
+/// queue's current minimum. Entries live in 129 buckets by the highest bit in which their key
+/// differs from that minimum; finding the next minimum redistributes one bucket into lower
+/// ones. Each entry moves a few times, through contiguous memory, instead of sifting through
+/// a binary heap of 10^5 entries with a cache miss per level.
+class RadixHeap {
+ public:
+  void clear() {
+    for (std::vector<QueueEntry>& b : buckets_) b.clear();
+    nonempty_ = {};
+    last_hi_ = 0;
+    last_lo_ = 0;
+  }
+  [[nodiscard]] bool empty() const { return (nonempty_[0] | nonempty_[1] | nonempty_[2]) == 0; }
+  /// Whether e can be pushed (its key is not below the last minimum found).
+  [[nodiscard]] bool admits(const QueueEntry& e) const {
+    const std::uint64_t hi = orderBits(e.cost);
+    return hi != last_hi_ ? hi > last_hi_ : lo(e) >= last_lo_;
+  }
+  void push(const QueueEntry& e) { put(e); }
+  /// The minimum (not empty).
+  [[nodiscard]] const QueueEntry& top() {
+    settle();
+    return buckets_[0].back();
+  }
+  void pop() {
+    settle();
+    buckets_[0].pop_back();
+    if (buckets_[0].empty()) nonempty_[0] &= ~std::uint64_t{1};
+  }
+
+ private:
+  static std::uint64_t lo(const QueueEntry& e) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.a)) << 32) |
+           static_cast<std::uint32_t>(e.b);
+  }
+  [[nodiscard]] int bucketOf(const QueueEntry& e) const {
+    const std::uint64_t hi = orderBits(e.cost);
+    if (hi != last_hi_) return 128 - std::countl_zero(hi ^ last_hi_);
+    const std::uint64_t l = lo(e);
+    return l != last_lo_ ? 64 - std::countl_zero(l ^ last_lo_) : 0;
+  }
+  void put(const QueueEntry& e) {
+    const int k = bucketOf(e);
+    buckets_[static_cast<std::size_t>(k)].push_back(e);
+    nonempty_[static_cast<std::size_t>(k >> 6)] |= std::uint64_t{1} << (k & 63);
+  }
+  /// Makes bucket 0 hold the minimum.
+  void settle() {
+    if ((nonempty_[0] & 1U) != 0) return;
+    int k = 0;
+    for (std::size_t word = 0; word < 3; ++word) {
+      if (nonempty_[word] != 0) {
+        k = static_cast<int>(64 * word) + std::countr_zero(nonempty_[word]);
+        break;
+      }
+    }
+    std::vector<QueueEntry>& from = buckets_[static_cast<std::size_t>(k)];
+    nonempty_[static_cast<std::size_t>(k >> 6)] &= ~(std::uint64_t{1} << (k & 63));
+    const QueueEntry* best = &from.front();
+    for (const QueueEntry& e : from) {
+      if (popsBefore(e, *best)) best = &e;
+    }
+    last_hi_ = orderBits(best->cost);
+    last_lo_ = lo(*best);
+    spill_.swap(from);
+    for (const QueueEntry& e : spill_) put(e);
+    spill_.clear();
+  }
+
+  std::array<std::vector<QueueEntry>, 129> buckets_;
+  std::vector<QueueEntry> spill_;
+  std::array<std::uint64_t, 3> nonempty_{};
+  std::uint64_t last_hi_ = 0;
+  std::uint64_t last_lo_ = 0;
+};
+
+/// The version pair of the newest re-evaluation of each region pair (open addressing, linear
+/// probing, key and value in one 16-byte slot). The planar queue starts with one entry per
+/// mesh edge, so two regions sharing a boundary of k edges hold k entries; without this record
+/// each of them would be re-evaluated and re-pushed when popped stale (the former 926k pops /
+/// 670k re-pushes for 65.5k merges on 256 x 256). With it, a stale entry is dropped when an
+/// entry of the same pair at the current versions is already queued. A record whose regions
+/// have merged or changed since is dead for good (versions only grow) and its slot is reused.
 class PairStamps {
  public:
-  explicit PairStamps(std::size_t expected) {
+  void reset(std::size_t expected) {
     std::size_t cap = 16;
     while (cap < 2 * expected) cap *= 2;
-    keys_.assign(cap, kEmpty);
-    values_.assign(cap, 0);
+    slots_.assign(cap, Slot{kEmpty, 0});
+    used_ = 0;
   }
-  /// Records (key -> value); returns false when key already maps to value.
-  bool update(std::uint64_t key, std::uint64_t value) {
-    std::size_t slot = find(key);
-    if (keys_[slot] == key) {
-      if (values_[slot] == value) return false;
-      values_[slot] = value;
+  /// 0 when key maps to value, 1 when it mapped to another value (now to value), -1 when absent.
+  int find(std::uint64_t key, std::uint64_t value) {
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = hash(key) & mask;; slot = (slot + 1) & mask) {
+      Slot& s = slots_[slot];
+      if (s.key == kEmpty) return -1;
+      if (s.key == key) {
+        if (s.value == value) return 0;
+        s.value = value;
+        return 1;
+      }
+    }
+  }
+  /// Records (key -> value); returns false when key already maps to value. `live(key, value)`
+  /// tells whether a record can still match (its slot is reused otherwise).
+  template <typename Live>
+  bool update(std::uint64_t key, std::uint64_t value, const Live& live) {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t slot = hash(key) & mask;
+    std::size_t reuse = kNone;
+    for (;; slot = (slot + 1) & mask) {
+      Slot& s = slots_[slot];
+      if (s.key == key) {
+        if (s.value == value) return false;
+        s.value = value;
+        return true;
+      }
+      if (s.key == kEmpty) break;
+      if (reuse == kNone && !live(s.key, s.value)) reuse = slot;
+    }
+    if (reuse != kNone) {
+      slots_[reuse] = Slot{key, value};
       return true;
     }
-    keys_[slot] = key;
-    values_[slot] = value;
-    if (2 * ++size_ > keys_.size()) grow();
+    slots_[slot] = Slot{key, value};
+    if (4 * ++used_ > 3 * slots_.size()) rehash(live);
     return true;
   }
 
  private:
+  struct Slot {
+    std::uint64_t key;
+    std::uint64_t value;
+  };
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  [[nodiscard]] std::size_t find(std::uint64_t key) const {
-    const std::size_t mask = keys_.size() - 1;
-    std::size_t slot = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 20) & mask;
-    while (keys_[slot] != kEmpty && keys_[slot] != key) slot = (slot + 1) & mask;
-    return slot;
+  static constexpr std::size_t kNone = ~std::size_t{0};
+  static std::size_t hash(std::uint64_t key) {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 24);
   }
-  void grow() {
-    std::vector<std::uint64_t> keys = std::move(keys_);
-    std::vector<std::uint64_t> values = std::move(values_);
-    keys_.assign(2 * keys.size(), kEmpty);
-    values_.assign(2 * keys.size(), 0);
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      if (keys[k] == kEmpty) continue;
-      const std::size_t slot = find(keys[k]);
-      keys_[slot] = keys[k];
-      values_[slot] = values[k];
+  template <typename Live>
+  void rehash(const Live& live) {
+    std::vector<Slot> old = std::move(slots_);
+    std::size_t kept = 0;
+    for (const Slot& s : old) kept += s.key != kEmpty && live(s.key, s.value);
+    std::size_t cap = 16;
+    while (cap < 2 * kept + 16) cap *= 2;
+    slots_.assign(std::max(cap, old.size()), Slot{kEmpty, 0});
+    const std::size_t mask = slots_.size() - 1;
+    used_ = 0;
+    for (const Slot& s : old) {
+      if (s.key == kEmpty || !live(s.key, s.value)) continue;
+      std::size_t slot = hash(s.key) & mask;
+      while (slots_[slot].key != kEmpty) slot = (slot + 1) & mask;
+      slots_[slot] = s;
+      ++used_;
     }
   }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint64_t> values_;
-  std::size_t size_ = 0;
+  std::vector<Slot> slots_;
+  std::size_t used_ = 0;
 };
 
 std::uint64_t pairKey(int a, int b) {
@@ -95,6 +222,79 @@ int findRoot(std::vector<int>& parent, int i) {
   }
   return i;
 }
+
+/// A region while merging, in two cache lines: plane moments (weight, sum, upper triangle of
+/// the second moments, relative to a reference point), their fit error, and the first few
+/// records of the region's pair re-evaluations (see `reevaluated` in segmentPlanes).
+struct alignas(64) MergeRegion {
+  static constexpr int kPairSlots = 4;
+  double w;
+  double sx, sy, sz;
+  double xx, xy, xz, yy, yz, zz;
+  double error;
+  std::array<int, kPairSlots> pair_partner;
+  std::array<std::uint32_t, kPairSlots> pair_version;
+  std::uint32_t pairs_overflowed;
+
+  void add(const Eigen::Vector3d& p, double weight) {
+    w += weight;
+    const double wx = weight * p.x();
+    const double wy = weight * p.y();
+    const double wz = weight * p.z();
+    sx += wx;
+    sy += wy;
+    sz += wz;
+    xx += wx * p.x();
+    xy += wx * p.y();
+    xz += wx * p.z();
+    yy += wy * p.y();
+    yz += wy * p.z();
+    zz += wz * p.z();
+  }
+  void absorb(const MergeRegion& o) {
+    w += o.w;
+    sx += o.sx;
+    sy += o.sy;
+    sz += o.sz;
+    xx += o.xx;
+    xy += o.xy;
+    xz += o.xz;
+    yy += o.yy;
+    yz += o.yz;
+    zz += o.zz;
+  }
+};
+
+/// PlaneMoments::fitError of the moments a + b (b may be all zero).
+double unionFitError(const MergeRegion& a, const MergeRegion& b) {
+  const double w = a.w + b.w;
+  if (w < 3.0) return 0.0;
+  const double sx = a.sx + b.sx;
+  const double sy = a.sy + b.sy;
+  const double sz = a.sz + b.sz;
+  const double c00 = (a.xx + b.xx) - sx * sx / w;
+  const double c01 = (a.xy + b.xy) - sx * sy / w;
+  const double c02 = (a.xz + b.xz) - sx * sz / w;
+  const double c11 = (a.yy + b.yy) - sy * sy / w;
+  const double c12 = (a.yz + b.yz) - sy * sz / w;
+  const double c22 = (a.zz + b.zz) - sz * sz / w;
+  return std::max(0.0, smallestEigenvalueSymmetric3(c00, c01, c02, c11, c12, c22));
+}
+
+/// Scratch memory of segmentPlanes, kept between calls on one thread: a frame's vectors are
+/// megabytes, and fresh pages cost about a tenth of the stage.
+struct PlanarWorkspace {
+  std::vector<MergeRegion> regions;
+  std::vector<std::uint32_t> version;
+  std::vector<int> parent;
+  std::vector<QueueEntry> initial;
+  RadixHeap heap;
+  /// Re-evaluated entries below the radix heap's last minimum (cheaper than an initial entry
+  /// still queued but not than the heap's minimum): rare, a plain heap.
+  MinQueue low;
+  PairStamps stamps;
+  std::vector<int> compact;
+};
 
 }  // namespace
 
@@ -118,10 +318,15 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   }
   if (nv > 0) ref /= static_cast<double>(nv);
 
-  std::vector<PlaneMoments> moments(n);
-  std::vector<double> error(n, 0.0);
-  std::vector<std::uint32_t> version(n, 0);
-  std::vector<int> parent(n);
+  thread_local PlanarWorkspace ws;
+  std::vector<MergeRegion>& regions = ws.regions;
+  std::vector<std::uint32_t>& version = ws.version;
+  std::vector<int>& parent = ws.parent;
+  MergeRegion blank{};
+  blank.pair_partner.fill(-1);
+  regions.assign(n, blank);
+  version.assign(n, 0);
+  parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
@@ -129,68 +334,167 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int c = static_cast<int>(i) % w;
     const int degree = std::popcount(mesh.links[i]);
     const double weight = 1.0 / (1.0 + degree);
-    moments[i].add(mesh.p_FP[i] - ref, weight * mesh.weight(i));
+    MergeRegion& m = regions[i];
+    m.add(mesh.p_FP[i] - ref, weight * mesh.weight(i));
     for (int k = 0; k < 8; ++k) {
       if (mesh.linked(i, k)) {
         const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
-        moments[i].add(mesh.p_FP[j] - ref, weight * mesh.weight(j));
+        m.add(mesh.p_FP[j] - ref, weight * mesh.weight(j));
       }
     }
-    error[i] = moments[i].fitError();
+    m.error = unionFitError(m, MergeRegion{});
   }
-
-  std::vector<QueueEntry> initial;
-  initial.reserve(mesh.edgeCount());
   const auto cost = [&](int a, int b) {
-    return (moments[a] + moments[b]).fitError() - error[a] - error[b];
+    return unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
   };
+
+  // One entry per mesh edge, all at versions 0: a sorted stream, merged on the fly with the
+  // heap of re-evaluated entries (the same pop order as one queue holding both).
+  std::vector<QueueEntry>& initial = ws.initial;
+  initial.clear();
+  initial.reserve(mesh.edgeCount());
+  // Forward neighbours in increasing index: (0, +1), (+1, -1), (+1, 0), (+1, +1).
+  constexpr int kForward[4] = {0, 3, 2, 1};
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
     const int r = static_cast<int>(i) / w;
     const int c = static_cast<int>(i) % w;
-    for (int k = 0; k < 4; ++k) {
+    for (const int k : kForward) {
       if (!mesh.linked(i, k)) continue;
       const int j = static_cast<int>(mesh.index(r + kMeshDr[k], c + kMeshDc[k]));
       const int a = static_cast<int>(i);
       initial.push_back({cost(a, j), a, j, 0, 0});
     }
   }
-  MinQueue queue(std::greater<>{}, std::move(initial));
+  if (!std::is_sorted(initial.begin(), initial.end(), popsBefore)) {
+    std::sort(initial.begin(), initial.end(), popsBefore);
+  }
+  std::size_t next_initial = 0;
+  RadixHeap& heap = ws.heap;
+  heap.clear();
+  MinQueue& low = ws.low;
+  low = MinQueue{};
+  // The queue is the union of three: the initial entries not yet popped, the radix heap and
+  // `low`. The smallest of their heads is the queue's minimum.
+  enum class Source { kNone, kInitial, kHeap, kLow };
+  const auto minimum = [&] {
+    Source source = Source::kNone;
+    const QueueEntry* best = nullptr;
+    const auto consider = [&](const QueueEntry& e, Source s) {
+      if (best == nullptr || popsBefore(e, *best)) {
+        best = &e;
+        source = s;
+      }
+    };
+    if (next_initial < initial.size()) consider(initial[next_initial], Source::kInitial);
+    if (!heap.empty()) consider(heap.top(), Source::kHeap);
+    if (!low.empty()) consider(low.top(), Source::kLow);
+    return std::pair{source, best};
+  };
+  const auto pop = [&](Source source) {
+    QueueEntry e;
+    if (source == Source::kInitial) {
+      e = initial[next_initial++];
+    } else if (source == Source::kHeap) {
+      e = heap.top();
+      heap.pop();
+    } else {
+      e = low.top();
+      low.pop();
+    }
+    return e;
+  };
+  const auto push = [&](const QueueEntry& e) {
+    if (heap.admits(e)) {
+      heap.push(e);
+    } else {
+      low.push(e);
+    }
+  };
 
   PlanarSegmentation out;
-  PairStamps stamps(queue.size());
-  while (!queue.empty()) {
-    QueueEntry top = queue.top();
-    queue.pop();
+  PairStamps& stamps = ws.stamps;
+  stamps.reset(initial.size() / 16);
+  // A record (lo, hi) -> (version lo, version hi) can match again only while both are at those
+  // versions (a merge bumps the version of both regions).
+  const auto live = [&](std::uint64_t key, std::uint64_t value) {
+    return version[key >> 32] == static_cast<std::uint32_t>(value >> 32) &&
+           version[key & 0xFFFFFFFFU] == static_cast<std::uint32_t>(value);
+  };
+  // Records that the pair of roots (ra, rb) is re-evaluated at their current versions; false
+  // when it already was (an entry of the pair at these versions is queued). The record lives
+  // with the pair's owner, the region of the lower version (then the lower index), whose
+  // records all die when it merges: it has few partners and the check touches memory the
+  // re-evaluation reads anyway. An owner with more live records than its slots keeps the rest
+  // in `stamps`, keyed by the pair, valued by both versions.
+  const auto reevaluated = [&](int ra, int rb) {
+    const bool a_owns = version[ra] != version[rb] ? version[ra] < version[rb] : ra < rb;
+    const int owner = a_owns ? ra : rb;
+    const int partner = a_owns ? rb : ra;
+    const std::uint32_t vp = version[partner];
+    MergeRegion& o = regions[owner];
+    int free_slot = -1;
+    for (int k = 0; k < MergeRegion::kPairSlots; ++k) {
+      const int q = o.pair_partner[k];
+      if (q == partner) {
+        if (o.pair_version[k] == vp) return false;
+        o.pair_version[k] = vp;
+        return true;
+      }
+      if (free_slot < 0 && (q < 0 || version[q] != o.pair_version[k])) free_slot = k;
+    }
+    const std::uint64_t stamp = ra < rb
+                                    ? (static_cast<std::uint64_t>(version[ra]) << 32) | version[rb]
+                                    : (static_cast<std::uint64_t>(version[rb]) << 32) | version[ra];
+    if (o.pairs_overflowed != 0) {
+      // Already in the table (then it stays there)?
+      const int found = stamps.find(pairKey(ra, rb), stamp);
+      if (found >= 0) return found == 1;
+    }
+    if (free_slot >= 0) {
+      o.pair_partner[free_slot] = partner;
+      o.pair_version[free_slot] = vp;
+      return true;
+    }
+    o.pairs_overflowed = 1;
+    return stamps.update(pairKey(ra, rb), stamp, live);
+  };
+  for (;;) {
+    const Source source = minimum().first;
+    if (source == Source::kNone) break;
+    QueueEntry top = pop(source);
     const int ra = findRoot(parent, top.a);
     const int rb = findRoot(parent, top.b);
     if (ra == rb) continue;
     if (ra != top.a || rb != top.b || version[ra] != top.va || version[rb] != top.vb) {
       // Stale. An entry of this pair at the current versions already queued: drop this one.
+      if (!reevaluated(ra, rb)) continue;
       const std::uint32_t va = version[ra];
       const std::uint32_t vb = version[rb];
-      const std::uint64_t stamp = ra < rb ? (static_cast<std::uint64_t>(va) << 32) | vb
-                                          : (static_cast<std::uint64_t>(vb) << 32) | va;
-      if (!stamps.update(pairKey(ra, rb), stamp)) continue;
       // Re-evaluate. Still the cheapest? Then it is current and merges now.
       top = {cost(ra, rb), ra, rb, va, vb};
-      if (!queue.empty() && top.cost > queue.top().cost) {
-        queue.push(top);
+      const QueueEntry* next = minimum().second;
+      if (next != nullptr && top.cost > next->cost) {
+        push(top);
         continue;
       }
     }
     if (top.cost > threshold) break;
-    const int keep = moments[ra].w >= moments[rb].w ? ra : rb;
+    const int keep = regions[ra].w >= regions[rb].w ? ra : rb;
     const int drop = keep == ra ? rb : ra;
-    moments[keep] += moments[drop];
-    error[keep] = moments[keep].fitError();
+    regions[keep].absorb(regions[drop]);
+    regions[keep].error = unionFitError(regions[keep], MergeRegion{});
+    regions[keep].pair_partner.fill(-1);
+    regions[keep].pairs_overflowed = 0;
     ++version[keep];
+    ++version[drop];  // never a root again: its records die too
     parent[drop] = keep;
     ++out.merges;
   }
 
   out.labels.assign(n, -1);
-  std::vector<int> compact(n, -1);
+  std::vector<int>& compact = ws.compact;
+  compact.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
     const int root = findRoot(parent, static_cast<int>(i));

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <cmath>
 #include <random>
 
@@ -48,6 +49,35 @@ TEST(SmallestEigenvalue, MatchesEigenSolver) {
     const Eigen::Matrix3d a = x * x.transpose();
     const double expected = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues()(0);
     EXPECT_NEAR(smallestEigenvalueSymmetric3(a), expected, 1e-9 * a.norm()) << "trial " << trial;
+  }
+}
+
+TEST(SmallestEigenvalue, UpperTriangleFormMatchesEigenSolverOnScatterMatrices) {
+  std::mt19937 rng(13);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-12.0, 0.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    // Planar patches (one tiny eigenvalue), strips, lines (a near double smallest root),
+    // isotropic blobs, rank-deficient and indefinite matrices.
+    const Eigen::Vector3d scale(std::pow(10.0, u(rng) / 3), std::pow(10.0, u(rng) / 3),
+                                std::pow(10.0, u(rng)));
+    Eigen::Matrix3d x;
+    for (int k = 0; k < 9; ++k) x(k / 3, k % 3) = g(rng);
+    const Eigen::Matrix3d rotation = Eigen::HouseholderQR<Eigen::Matrix3d>(x).householderQ();
+    Eigen::Vector3d lambda = scale;
+    if (trial % 7 == 0) lambda(1) = lambda(2);     // double smallest root
+    if (trial % 11 == 0) lambda(2) = 0.0;          // singular
+    if (trial % 13 == 0) lambda(2) = -lambda(2);   // indefinite
+    if (trial % 17 == 0) lambda.setConstant(2.0);  // a multiple of the identity
+    const Eigen::Matrix3d a = rotation * lambda.asDiagonal() * rotation.transpose();
+    const double expected = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues()(0);
+    const double fast =
+        smallestEigenvalueSymmetric3(a(0, 0), a(0, 1), a(0, 2), a(1, 1), a(1, 2), a(2, 2));
+    // Both closed forms go through the characteristic polynomial, which loses half the digits
+    // at a double root.
+    const double tolerance = (trial % 7 == 0 ? 1e-7 : 1e-12) * a.norm();
+    EXPECT_NEAR(fast, expected, tolerance) << "trial " << trial;
+    EXPECT_NEAR(fast, smallestEigenvalueSymmetric3(a), tolerance) << "trial " << trial;
   }
 }
 

@@ -61,6 +61,14 @@ struct PlaneMoments {
 /// Smallest eigenvalue of a symmetric 3x3 matrix, closed form (Smith 1961), no eigenvectors.
 double smallestEigenvalueSymmetric3(const Eigen::Matrix3d& a);
 
+/// The same from the upper triangle, without acos/cos where it can: Newton's method on the
+/// characteristic polynomial from 0, which rises monotonically to the smallest root when the
+/// matrix is positive definite (every scatter matrix of a region with a plane fit error), in 3
+/// to 6 steps when that root is well separated; the closed form otherwise (indefinite or near
+/// double smallest root). Agrees with the closed form to rounding (about 1e-16 of the norm).
+double smallestEigenvalueSymmetric3(double a00, double a01, double a02, double a11, double a12,
+                                    double a22);
+
 /// How the algebraic quadric fit is normalised (the constraint that removes the trivial zero).
 enum class QuadricNormalization {
   /// Taubin (1991): minimise sum Q^2 / sum |grad Q|^2. The error approximates the sum of
