@@ -2,8 +2,12 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <utility>
 
 #include "artisan/common/error.h"
 
@@ -22,6 +26,29 @@ double quantile(std::vector<float>& values, double q) {
 
 double rayAngle(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return 2.0 * std::asin(std::min(1.0f, 0.5f * (a - b).norm()));
+}
+
+/// Order-preserving map of a float (not NaN) to an unsigned integer, and back.
+std::uint32_t floatKey(float x) {
+  const auto u = std::bit_cast<std::uint32_t>(x);
+  return (u >> 31) != 0 ? ~u : u | 0x80000000U;
+}
+float keyFloat(std::uint32_t key) {
+  return std::bit_cast<float>((key >> 31) != 0 ? key & 0x7FFFFFFFU : ~key);
+}
+
+/// Sorts ascending by the low `bits` bits (LSD radix sort, 11 bits a pass): the order
+/// std::sort gives, in a few sequential passes.
+void radixSort(std::vector<std::uint64_t>& keys, int bits) {
+  std::vector<std::uint64_t> sorted(keys.size());
+  for (int shift = 0; shift < bits; shift += 11) {
+    std::array<std::size_t, 2048> start{};
+    for (const std::uint64_t k : keys) ++start[(k >> shift) & 2047U];
+    std::size_t sum = 0;
+    for (std::size_t& s : start) sum += std::exchange(s, sum);
+    for (const std::uint64_t k : keys) sorted[start[(k >> shift) & 2047U]++] = k;
+    keys.swap(sorted);
+  }
 }
 
 // 8-neighbourhood offsets; opposite pairs are k and k + 4.
@@ -210,6 +237,34 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
   std::vector<WindowSample> out;
   const int n_par = quadratic ? 6 : 3;
   out.reserve(image.size() / static_cast<std::size_t>(stride * stride) + 1);
+  using Vector6d = Eigen::Matrix<double, 6, 1>;
+  using Matrix6d = Eigen::Matrix<double, 6, 6>;
+  const auto regressors = [quadratic](int dr, int dc) {
+    Vector6d a;
+    a << 1.0, dr, dc, dr * dr, dr * dc, dc * dc;
+    if (!quadratic) a.tail<3>().setZero();
+    return a;
+  };
+  const auto close = [quadratic](Matrix6d& ata) {
+    if (!quadratic) ata.bottomRightCorner<3, 3>().setIdentity();  // unused parameters: 0
+  };
+  // A window whose every pixel is on the surface (most of them) has the same normal matrix:
+  // factorise it once (the same sums in the same order, so the same bits).
+  Matrix6d full_ata = Matrix6d::Zero();
+  for (int dr = -rad; dr <= rad; ++dr) {
+    for (int dc = -rad; dc <= rad; ++dc) {
+      const Vector6d a = regressors(dr, dc);
+      full_ata.noalias() += a * a.transpose();
+    }
+  }
+  close(full_ata);
+  const Eigen::LDLT<Matrix6d> full_ldlt(full_ata);
+  const bool full_ok = full_ldlt.info() == Eigen::Success && full_ldlt.rcond() >= 1e-8;
+  std::vector<unsigned char> included(static_cast<std::size_t>(full));  // per window offset
+  std::vector<Vector6d, Eigen::aligned_allocator<Vector6d>> offset_regressors;
+  for (int dr = -rad; dr <= rad; ++dr) {
+    for (int dc = -rad; dc <= rad; ++dc) offset_regressors.push_back(regressors(dr, dc));
+  }
   for (int r = rad; r + rad < h; r += stride) {
     for (int c = rad; c + rad < w; c += stride) {
       const std::size_t i = image.index(r, c);
@@ -223,33 +278,45 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
       }
       if (!(spacing > 0.0)) continue;
       const double sigma = noise != nullptr ? noise->sigmaAt(ri) : 0.0;
-      using Vector6d = Eigen::Matrix<double, 6, 1>;
-      Eigen::Matrix<double, 6, 6> ata = Eigen::Matrix<double, 6, 6>::Zero();
+      std::fill(included.begin(), included.end(), 0);
       Vector6d atb = Vector6d::Zero();
       double btb = 0.0;
       int n = 0;
+      int k = 0;
       for (int dr = -rad; dr <= rad; ++dr) {
-        for (int dc = -rad; dc <= rad; ++dc) {
+        for (int dc = -rad; dc <= rad; ++dc, ++k) {
           const std::size_t j = image.index(r + dr, c + dc);
           if (!image.valid(j)) continue;
           const double d = image.range_m[j] - ri;
           const int steps = std::max(std::abs(dr), std::abs(dc));
           // Same surface up to 76 deg incidence (4 x spacing per pixel step) plus 3 sigma.
           if (std::abs(d) >= 4.0 * ri * spacing * steps + 3.0 * sigma + 1e-9) continue;
-          Vector6d a;
-          a << 1.0, dr, dc, dr * dr, dr * dc, dc * dc;
-          if (!quadratic) a.tail<3>().setZero();
-          ata.noalias() += a * a.transpose();
-          atb += a * d;
+          atb += offset_regressors[static_cast<std::size_t>(k)] * d;
           btb += d * d;
           ++n;
+          included[static_cast<std::size_t>(k)] = 1;
         }
       }
       if (n < min_n) continue;
-      if (!quadratic) ata.bottomRightCorner<3, 3>().setIdentity();  // unused parameters: 0
-      const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> ldlt(ata);
-      if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-8) continue;
-      const Vector6d x = ldlt.solve(atb);
+      Vector6d x;
+      if (n == full) {
+        if (!full_ok) continue;
+        x = full_ldlt.solve(atb);
+      } else {
+        Matrix6d ata = Matrix6d::Zero();
+        k = 0;
+        for (int dr = -rad; dr <= rad; ++dr) {
+          for (int dc = -rad; dc <= rad; ++dc, ++k) {
+            if (included[static_cast<std::size_t>(k)] == 0) continue;
+            const Vector6d& a = offset_regressors[static_cast<std::size_t>(k)];
+            ata.noalias() += a * a.transpose();
+          }
+        }
+        close(ata);
+        const Eigen::LDLT<Matrix6d> ldlt(ata);
+        if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-8) continue;
+        x = ldlt.solve(atb);
+      }
       const double rss = std::max(0.0, btb - x.dot(atb));
       out.push_back({static_cast<float>(ri), static_cast<float>(rss / (n - n_par)),
                      static_cast<float>(n - n_par)});
@@ -260,8 +327,11 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
 
 /// Per band, the `q` quantile of the window variances divided by the same quantile of
 /// chi^2_dof / dof (Wilson-Hilferty), so that white Gaussian noise gives sigma at any q.
+/// `typical_sigma`: also the median over the image's pixels (NoiseEstimate::sigma_m); without
+/// it sigma_m is the first band's (sigmaAt does not need more).
 NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& image,
-                           const NoiseEstimationParams& params, double q, double z_q) {
+                           const NoiseEstimationParams& params, double q, double z_q,
+                           bool typical_sigma) {
   NoiseEstimate out;
   out.samples = samples.size();
   if (samples.empty()) {
@@ -300,9 +370,10 @@ NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& 
       ++k;
     }
   }
+  out.sigma_m = out.band_sigma_m.front();  // sigmaAt needs sigma_m only without bands
+  if (!typical_sigma) return out;
   std::vector<float> per_pixel;
   per_pixel.reserve(image.size());
-  out.sigma_m = out.band_sigma_m.front();  // sigmaAt needs sigma_m only without bands
   for (std::size_t i = 0; i < image.size(); ++i) {
     if (image.valid(i)) per_pixel.push_back(static_cast<float>(out.sigmaAt(image.range_m[i])));
   }
@@ -318,27 +389,29 @@ NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& 
 NoiseEstimate temporalEstimate(const RangeImage& image, const NoiseEstimationParams& params) {
   NoiseEstimate out;
   if (image.temporal_var_m2.size() != image.size()) return out;
-  std::vector<std::pair<float, float>> samples;  // (range, variance)
+  std::vector<std::uint64_t> samples;  // (range, variance) as one sort key
   for (std::size_t i = 0; i < image.size(); ++i) {
-    if (image.valid(i) && std::isfinite(image.temporal_var_m2[i]))
-      samples.emplace_back(image.range_m[i], image.temporal_var_m2[i]);
+    if (image.valid(i) && std::isfinite(image.temporal_var_m2[i])) {
+      samples.push_back((std::uint64_t{floatKey(image.range_m[i])} << 32) |
+                        floatKey(image.temporal_var_m2[i]));
+    }
   }
   out.samples = samples.size();
   if (samples.size() < params.min_samples_per_band) return out;
-  std::sort(samples.begin(), samples.end());
+  radixSort(samples, 64);  // by range, then variance
   const std::size_t bands = std::clamp<std::size_t>(samples.size() / params.min_samples_per_band, 1,
                                                     static_cast<std::size_t>(params.max_bands));
-  std::vector<float> var;
+  std::vector<std::uint64_t> var;
   for (std::size_t b = 0; b < bands; ++b) {
     const std::size_t lo = samples.size() * b / bands;
     const std::size_t hi = samples.size() * (b + 1) / bands;
     var.clear();
-    for (std::size_t k = lo; k < hi; ++k) var.push_back(samples[k].second);
-    std::sort(var.begin(), var.end());
+    for (std::size_t k = lo; k < hi; ++k) var.push_back(samples[k] & 0xFFFFFFFFU);
+    radixSort(var, 32);
     const std::size_t keep = std::max<std::size_t>(1, var.size() * 98 / 100);
     double sum = 0.0;
-    for (std::size_t k = 0; k < keep; ++k) sum += var[k];
-    const double range_m = samples[(lo + hi) / 2].first;
+    for (std::size_t k = 0; k < keep; ++k) sum += keyFloat(static_cast<std::uint32_t>(var[k]));
+    const double range_m = keyFloat(static_cast<std::uint32_t>(samples[(lo + hi) / 2] >> 32));
     if (!out.band_range_m.empty() && range_m - out.band_range_m.back() < 1e-6) continue;
     out.band_range_m.push_back(range_m);
     out.band_sigma_m.push_back(
@@ -372,9 +445,9 @@ NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationP
   // noisy pixels of one surface are not mistaken for edges (which would bias sigma low).
   const int rad = params.window_radius_px;
   const NoiseEstimate first = bandEstimate(windowFits(image, rad, params.stride_px, true, nullptr),
-                                           image, params, 0.5, 0.0);
-  NoiseEstimate white =
-      bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image, params, 0.5, 0.0);
+                                           image, params, 0.5, 0.0, false);
+  NoiseEstimate white = bandEstimate(windowFits(image, rad, params.stride_px, true, &first), image,
+                                     params, 0.5, 0.0, true);
   white.white_sigma_m = white.sigma_m;
   // Spatially correlated noise (stereo matching windows, Kinect disparity smoothing): the
   // waviness a region's plane sees is larger than the pixel-to-pixel noise. Plane fits over a
@@ -387,7 +460,7 @@ NoiseEstimate estimateRangeNoise(const RangeImage& image, const NoiseEstimationP
   const NoiseEstimate correlated =
       wide > 0 ? bandEstimate(windowFits(image, wide, std::max(params.stride_px, wide / 2 + 1),
                                          false, &white),
-                              image, params, 0.25, -0.6745)
+                              image, params, 0.25, -0.6745, false)
                : NoiseEstimate{};
   const NoiseEstimate temporal = temporalEstimate(image, params);
   const bool use_correlated = correlated.samples >= params.min_samples_per_band;
@@ -444,19 +517,38 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
   const auto pairSigma = [&](std::size_t i, std::size_t j) {
     return per_pixel ? std::max(image.sigma_px[i], image.sigma_px[j]) : sigma_m;
   };
-  const auto same = [&](std::size_t i, std::size_t j) {
+  // The angle between the rays of each pixel and its neighbours k = 0..3 (k + 4 is the
+  // neighbour's k), once: both passes use it for every pair, from both sides.
+  std::vector<double> neighbour_angle(4 * image.size(), 0.0);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const std::size_t i = image.index(r, c);
+      if (!image.valid(i)) continue;
+      for (int k = 0; k < 4; ++k) {
+        const int rr = r + kDr[k];
+        const int cc = c + kDc[k];
+        if (rr < 0 || rr >= h || cc < 0 || cc >= w) continue;
+        const std::size_t j = image.index(rr, cc);
+        if (image.valid(j)) neighbour_angle[4 * i + k] = rayAngle(image.ray_F[i], image.ray_F[j]);
+      }
+    }
+  }
+  // Neighbour k of pixel i is pixel j.
+  const auto angleTo = [&](std::size_t i, int k, std::size_t j) {
+    return k < 4 ? neighbour_angle[4 * i + k] : neighbour_angle[4 * j + k - 4];
+  };
+  const auto same = [&](std::size_t i, int k, std::size_t j) {
     if (!image.valid(j)) return 0;  // 0 = no return
     const double ri = image.range_m[i];
     const double rj = image.range_m[j];
-    const double g =
-        jumpThreshold_m(0.5 * (ri + rj), rayAngle(image.ray_F[i], image.ray_F[j]), pairSigma(i, j),
-                        params.jump_spacing_factor, params.jump_sigma_factor);
+    const double g = jumpThreshold_m(0.5 * (ri + rj), angleTo(i, k, j), pairSigma(i, j),
+                                     params.jump_spacing_factor, params.jump_sigma_factor);
     if (std::abs(rj - ri) < g) return 1;  // same surface
     return rj > ri ? 2 : 3;               // 2 = neighbour farther, 3 = neighbour nearer
   };
 
   // Outliers and mixed pixels.
-  RangeImage cleaned = image;
+  std::vector<float> cleaned = image.range_m;
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const std::size_t i = image.index(r, c);
@@ -466,7 +558,8 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
       for (int k = 0; k < 8; ++k) {
         const int rr = r + kDr[k];
         const int cc = c + kDc[k];
-        relation[k] = (rr < 0 || rr >= h || cc < 0 || cc >= w) ? 0 : same(i, image.index(rr, cc));
+        relation[k] =
+            (rr < 0 || rr >= h || cc < 0 || cc >= w) ? 0 : same(i, k, image.index(rr, cc));
         support += relation[k] == 1 ? 1 : 0;
       }
       bool bridge = false;
@@ -477,47 +570,92 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
           bridge = (a == 2 && b == 3) || (a == 3 && b == 2);
         }
       }
-      if (support < params.min_support || bridge) cleaned.range_m[i] = kNaN;
+      if (support < params.min_support || bridge) cleaned[i] = kNaN;
     }
   }
-  if (params.window_radius_px == 0) return cleaned;
+  RangeImage out = image;
+  out.range_m = cleaned;
+  if (params.window_radius_px == 0) return out;
 
   // Local linear fit r = a + b dr + c dc over same-surface neighbours; the estimate is a.
-  RangeImage out = cleaned;
   const int rad = params.window_radius_px;
+  const int full = (2 * rad + 1) * (2 * rad + 1);
+  // Neighbour k of each window offset one step away (row-major; -1 for the others).
+  std::vector<int> offset_neighbour(static_cast<std::size_t>(full), -1);
+  for (int k = 0; k < 8; ++k) {
+    offset_neighbour[static_cast<std::size_t>((kDr[k] + rad) * (2 * rad + 1) + kDc[k] + rad)] = k;
+  }
+  // A window whose every pixel is on the surface (most of them) has the same normal matrix,
+  // factorisation and noise gain: once (the same sums in the same order, so the same bits).
+  Eigen::Matrix3d full_ata = Eigen::Matrix3d::Zero();
+  for (int dr = -rad; dr <= rad; ++dr) {
+    for (int dc = -rad; dc <= rad; ++dc) {
+      const Eigen::Vector3d a(1.0, dr, dc);
+      full_ata.noalias() += a * a.transpose();
+    }
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> full_ldlt(full_ata);
+  const bool full_ok = full_ldlt.info() == Eigen::Success && full_ldlt.rcond() >= 1e-6;
+  const auto full_gain =
+      static_cast<float>(std::sqrt(full_ldlt.solve(Eigen::Vector3d::UnitX())(0)));
+  std::vector<Eigen::Vector3d> offset_regressors;
+  for (int dr = -rad; dr <= rad; ++dr) {
+    for (int dc = -rad; dc <= rad; ++dc) offset_regressors.emplace_back(1.0, dr, dc);
+  }
+  std::vector<unsigned char> included(static_cast<std::size_t>(full));  // per window offset
   std::vector<float> gains;
-  gains.reserve(cleaned.size());
+  gains.reserve(image.size());
+  const auto valid = [&](std::size_t j) { return std::isfinite(cleaned[j]); };
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
-      const std::size_t i = cleaned.index(r, c);
-      if (!cleaned.valid(i)) continue;
-      const double ri = cleaned.range_m[i];
-      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      const std::size_t i = image.index(r, c);
+      if (!valid(i)) continue;
+      const double ri = cleaned[i];
       Eigen::Vector3d atb = Eigen::Vector3d::Zero();
       int n = 0;
+      int offset = -1;
+      std::fill(included.begin(), included.end(), 0);
       for (int dr = -rad; dr <= rad; ++dr) {
         for (int dc = -rad; dc <= rad; ++dc) {
+          ++offset;
           const int rr = r + dr;
           const int cc = c + dc;
           if (rr < 0 || rr >= h || cc < 0 || cc >= w) continue;
-          const std::size_t j = cleaned.index(rr, cc);
-          if (!cleaned.valid(j)) continue;
-          const double rj = cleaned.range_m[j];
+          const std::size_t j = image.index(rr, cc);
+          if (!valid(j)) continue;
+          const double rj = cleaned[j];
           const int steps = std::max(std::abs(dr), std::abs(dc));
-          const double g =
-              jumpThreshold_m(0.5 * (ri + rj), rayAngle(cleaned.ray_F[i], cleaned.ray_F[j]),
-                              pairSigma(i, j), params.jump_spacing_factor,
-                              params.jump_sigma_factor) +
-              (steps - 1) * params.jump_spacing_factor * ri *
-                  rayAngle(cleaned.ray_F[i], cleaned.ray_F[j]) / steps;
-          if (std::abs(rj - ri) >= g) continue;
-          const Eigen::Vector3d a(1.0, dr, dc);
-          ata.noalias() += a * a.transpose();
-          atb += a * (rj - ri);
+          // The centre always takes part; one step away the second term of the gate is 0.
+          if (steps == 1) {
+            const double g = jumpThreshold_m(
+                0.5 * (ri + rj), angleTo(i, offset_neighbour[static_cast<std::size_t>(offset)], j),
+                pairSigma(i, j), params.jump_spacing_factor, params.jump_sigma_factor);
+            if (std::abs(rj - ri) >= g) continue;
+          } else if (steps > 1) {
+            const double angle = rayAngle(image.ray_F[i], image.ray_F[j]);
+            const double g = jumpThreshold_m(0.5 * (ri + rj), angle, pairSigma(i, j),
+                                             params.jump_spacing_factor, params.jump_sigma_factor) +
+                             (steps - 1) * params.jump_spacing_factor * ri * angle / steps;
+            if (std::abs(rj - ri) >= g) continue;
+          }
+          atb += offset_regressors[static_cast<std::size_t>(offset)] * (rj - ri);
+          included[static_cast<std::size_t>(offset)] = 1;
           ++n;
         }
       }
       if (n < 4) continue;
+      if (n == full) {
+        if (!full_ok) continue;
+        const Eigen::Vector3d x = full_ldlt.solve(atb);
+        if (std::isfinite(x(0))) out.range_m[i] = static_cast<float>(ri + x(0));
+        gains.push_back(full_gain);
+        continue;
+      }
+      Eigen::Matrix3d ata = Eigen::Matrix3d::Zero();
+      for (std::size_t k = 0; k < included.size(); ++k) {
+        if (included[k] != 0)
+          ata.noalias() += offset_regressors[k] * offset_regressors[k].transpose();
+      }
       const Eigen::LDLT<Eigen::Matrix3d> ldlt(ata);
       if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-6) continue;
       const Eigen::Vector3d x = ldlt.solve(atb);
