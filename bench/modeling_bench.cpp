@@ -2,6 +2,11 @@
 // 6 cm noise), one core. Target (issue 5): stages 2-6 under 50 ms in total.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "../tests/modeling/testbed.h"
 #include "artisan/modeling/reconstruct.h"
 
@@ -81,15 +86,38 @@ void BM_Extraction(benchmark::State& state) {
         am::extractPrimitives(f.mesh, f.quadric, f.params.extraction, &f.averaged, f.sigma_m));
   }
 }
+// The whole chain on one full frame, with the CPU time of each stage (ModelResult::timings, this
+// thread's CPU clock) as counters, milliseconds per frame, and their sum.
 void BM_ReconstructOneFrame(benchmark::State& state) {
   auto& f = fixture();
-  for (auto _ : state) benchmark::DoNotOptimize(am::reconstruct(f.frame1, f.params));
+  std::vector<std::pair<std::string, double>> stage_cpu_s;
+  for (auto _ : state) {
+    const am::ModelResult result = am::reconstruct(f.frame1, f.params);
+    for (std::size_t k = 0; k < result.timings.size(); ++k) {
+      if (stage_cpu_s.size() <= k) stage_cpu_s.emplace_back(result.timings[k].stage, 0.0);
+      stage_cpu_s[k].second += result.timings[k].cpu_seconds;
+    }
+    benchmark::DoNotOptimize(result);
+  }
+  double total_s = 0.0;
+  for (const auto& [stage, seconds] : stage_cpu_s) {
+    std::string name = stage;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    state.counters[name + "_ms"] =
+        benchmark::Counter(1e3 * seconds, benchmark::Counter::kAvgIterations);
+    total_s += seconds;
+  }
+  state.counters["stages_total_ms"] =
+      benchmark::Counter(1e3 * total_s, benchmark::Counter::kAvgIterations);
 }
 
 }  // namespace
 
 // Stages 2-6 on a full frame: averaging (16 frames), noise + smoothing, mesh, planar, quadric,
-// extraction. Run: build-*/bench/modeling_bench (the CPU column is the figure on a loaded host).
+// extraction; BM_ReconstructOneFrame runs them all on one frame (as a single-frame scan is
+// modelled: its planar stage has more to merge than the 16-frame average the stage benchmarks
+// use) and reports each stage's CPU time per frame and stages_total_ms, the figure of issue 5.
+// Run: build-*/bench/modeling_bench (the CPU column is the figure on a loaded host).
 BENCHMARK(BM_AverageOneFrame)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Average16Frames)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoiseAndSmoothing)->Unit(benchmark::kMillisecond);
