@@ -43,7 +43,7 @@ double smallestEigenvalueSymmetric3(double a00, double a01, double a02, double a
   if (c2 > 0.0 && c1 > 0.0 && c0 > 0.0) {
     // All roots positive (no sign change in det(-x I - A)): left of the smallest root the
     // polynomial is negative, increasing and concave, so Newton from 0 never overshoots.
-    double x = 0.0;
+    double x = c0 / c1;  // the first step from 0
     for (int iteration = 0; iteration < 12; ++iteration) {
       const double f = ((x - c2) * x + c1) * x - c0;
       const double df = (3.0 * x - 2.0 * c2) * x + c1;

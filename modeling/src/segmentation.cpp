@@ -466,6 +466,12 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int ra = findRoot(parent, top.a);
     const int rb = findRoot(parent, top.b);
     if (ra == rb) continue;
+    // Both regions are read below (records, moments): fetch their lines together.
+    for (const int r : {ra, rb}) {
+      const auto* line = reinterpret_cast<const char*>(&regions[static_cast<std::size_t>(r)]);
+      __builtin_prefetch(line);
+      __builtin_prefetch(line + 64);
+    }
     if (ra != top.a || rb != top.b || version[ra] != top.va || version[rb] != top.vb) {
       // Stale. An entry of this pair at the current versions already queued: drop this one.
       if (!reevaluated(ra, rb)) continue;
