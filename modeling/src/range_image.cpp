@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <utility>
 
 #include "artisan/common/error.h"
@@ -261,6 +262,18 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
   const Eigen::LDLT<Matrix6d> full_ldlt(full_ata);
   const bool full_ok = full_ldlt.info() == Eigen::Success && full_ldlt.rcond() >= 1e-8;
   std::vector<unsigned char> included(static_cast<std::size_t>(full));  // per window offset
+  struct Factorised {
+    Eigen::LDLT<Matrix6d> ldlt;
+    bool ok = false;
+  };
+  struct MaskHash {
+    std::size_t operator()(const std::pair<std::uint64_t, std::uint64_t>& m) const {
+      return static_cast<std::size_t>(
+          (m.first ^ (m.second * 0x9E3779B97F4A7C15ULL)) * 0xC2B2AE3D27D4EB4FULL >> 17);
+    }
+  };
+  const bool cacheable = full <= 128;
+  std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, Factorised, MaskHash> factorised;
   std::vector<Vector6d, Eigen::aligned_allocator<Vector6d>> offset_regressors;
   for (int dr = -rad; dr <= rad; ++dr) {
     for (int dc = -rad; dc <= rad; ++dc) offset_regressors.push_back(regressors(dr, dc));
@@ -303,19 +316,33 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
         if (!full_ok) continue;
         x = full_ldlt.solve(atb);
       } else {
-        Matrix6d ata = Matrix6d::Zero();
-        k = 0;
-        for (int dr = -rad; dr <= rad; ++dr) {
-          for (int dc = -rad; dc <= rad; ++dc, ++k) {
-            if (included[static_cast<std::size_t>(k)] == 0) continue;
-            const Vector6d& a = offset_regressors[static_cast<std::size_t>(k)];
-            ata.noalias() += a * a.transpose();
-          }
+        // Windows with the same pixels missing share a factorisation too (edges, noisy scans).
+        std::pair<std::uint64_t, std::uint64_t> mask{0, 0};
+        for (std::size_t o = 0; o < included.size() && cacheable; ++o) {
+          if (included[o] != 0) (o < 64 ? mask.first : mask.second) |= std::uint64_t{1} << (o & 63);
         }
-        close(ata);
-        const Eigen::LDLT<Matrix6d> ldlt(ata);
-        if (ldlt.info() != Eigen::Success || ldlt.rcond() < 1e-8) continue;
-        x = ldlt.solve(atb);
+        const auto cached = cacheable ? factorised.find(mask) : factorised.end();
+        if (cached != factorised.end()) {
+          if (!cached->second.ok) continue;
+          x = cached->second.ldlt.solve(atb);
+        } else {
+          Matrix6d ata = Matrix6d::Zero();
+          k = 0;
+          for (int dr = -rad; dr <= rad; ++dr) {
+            for (int dc = -rad; dc <= rad; ++dc, ++k) {
+              if (included[static_cast<std::size_t>(k)] == 0) continue;
+              const Vector6d& a = offset_regressors[static_cast<std::size_t>(k)];
+              ata.noalias() += a * a.transpose();
+            }
+          }
+          close(ata);
+          Factorised f{Eigen::LDLT<Matrix6d>(ata), false};
+          f.ok = f.ldlt.info() == Eigen::Success && f.ldlt.rcond() >= 1e-8;
+          if (f.ok) x = f.ldlt.solve(atb);
+          const bool ok = f.ok;
+          if (cacheable) factorised.emplace(mask, std::move(f));
+          if (!ok) continue;
+        }
       }
       const double rss = std::max(0.0, btb - x.dot(atb));
       out.push_back({static_cast<float>(ri), static_cast<float>(rss / (n - n_par)),
