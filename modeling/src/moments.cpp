@@ -48,7 +48,9 @@ double smallestEigenvalueSymmetric3(double a00, double a01, double a02, double a
       const double f = ((x - c2) * x + c1) * x - c0;
       const double df = (3.0 * x - 2.0 * c2) * x + c1;
       const double step = -f / df;
-      if (!(step > 1e-15 * x)) return step > 0.0 ? x + step : x;  // converged (or rounding)
+      // Converged (or rounding). Convergence is quadratic with a factor below 2 / x, so after a
+      // step of at most 1e-8 x the error is at the rounding level.
+      if (!(step > 1e-8 * x)) return step > 0.0 ? x + step : x;
       x += step;
     }
   }

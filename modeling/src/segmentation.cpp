@@ -294,6 +294,8 @@ struct PlanarWorkspace {
   MinQueue low;
   PairStamps stamps;
   std::vector<int> compact;
+  std::vector<Eigen::Vector3d> local;  ///< vertex minus the reference point
+  std::vector<double> vertex_weight;   ///< GridMesh::weight
 };
 
 }  // namespace
@@ -328,6 +330,16 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   version.assign(n, 0);
   parent.resize(n);
   std::iota(parent.begin(), parent.end(), 0);
+  // Each vertex enters 1 + degree regions: its point and weight once.
+  std::vector<Eigen::Vector3d>& local = ws.local;
+  std::vector<double>& vertex_weight = ws.vertex_weight;
+  local.resize(n);
+  vertex_weight.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mesh.vertex(i)) continue;
+    local[i] = mesh.p_FP[i] - ref;
+    vertex_weight[i] = mesh.weight(i);
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
     const int r = static_cast<int>(i) / w;
@@ -335,11 +347,11 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int degree = std::popcount(mesh.links[i]);
     const double weight = 1.0 / (1.0 + degree);
     MergeRegion& m = regions[i];
-    m.add(mesh.p_FP[i] - ref, weight * mesh.weight(i));
+    m.add(local[i], weight * vertex_weight[i]);
     for (int k = 0; k < 8; ++k) {
       if (mesh.linked(i, k)) {
         const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
-        m.add(mesh.p_FP[j] - ref, weight * mesh.weight(j));
+        m.add(local[j], weight * vertex_weight[j]);
       }
     }
     m.error = unionFitError(m, MergeRegion{});
@@ -510,7 +522,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     }
     const int label = compact[root];
     out.labels[i] = label;
-    out.regions[label].moments.add(mesh.p_FP[i], mesh.weight(i));
+    out.regions[label].moments.add(mesh.p_FP[i], vertex_weight[i]);
     ++out.regions[label].count;
   }
   for (PlanarRegion& region : out.regions) {
