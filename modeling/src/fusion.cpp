@@ -142,9 +142,20 @@ ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
     if (result.primitives[k].region >= 0)
       of_label[result.primitives[k].region] = static_cast<int>(k);
   }
+  // Cylinders refit on a model-chosen support (support.h) keep that support.
+  std::vector<bool> own_support(result.primitives.size(), false);
+  for (const SupportRefinement& s : result.support_refinements) {
+    if (!s.refit || s.primitive >= result.primitives.size()) continue;
+    own_support[s.primitive] = true;
+    for (std::size_t i : s.pixels) {
+      if (i >= averaged.size() || !averaged.valid(i)) continue;
+      view.support[s.primitive].push_back({averaged.point_F(i), averaged.p_FS, view.sigma_m});
+    }
+  }
   for (std::size_t i = 0; i < averaged.size(); ++i) {
     const int label = result.quadric_labels[i];
     if (label < 0 || label > max_label || of_label[label] < 0) continue;
+    if (own_support[of_label[label]]) continue;
     const float r = averaged.range_m[i];
     const Eigen::Vector3f& u = averaged.ray_F[i];
     if (!std::isfinite(r) || !u.allFinite()) continue;

@@ -93,6 +93,11 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.timings.push_back(clock.lap("primitive extraction"));
   throwIfCancelled("modeling (after primitive extraction)");
   out.primitives = std::move(extraction.primitives);
+  if (params.support.enabled) {
+    out.support_refinements =
+        refineCylinderSupport(out.primitives, averaged, out.sigma_m, params.support);
+    out.timings.push_back(clock.lap("support refinement"));
+  }
   out.rejected = std::move(extraction.rejected);
   out.planar_labels = std::move(planar.labels);
   out.quadric_labels = std::move(quadric.labels);

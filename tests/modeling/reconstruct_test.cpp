@@ -222,6 +222,11 @@ TEST(Reconstruct, PaperTable1Testbed) {
                         {"B", testing::kRadiusB, 0.068, Eigen::Vector3d::UnitY()},
                         {"C", testing::kRadiusC, 0.117, Eigen::Vector3d::UnitY()}};
   const auto cyl = cylinders(r);
+  for (const auto* c : cyl) {
+    std::printf("cylinder r %.1f cm, axis (%.3f %.3f %.3f), length %.2f m\n", 100 * c->radius_m,
+                c->axis_direction_F.x(), c->axis_direction_F.y(), c->axis_direction_F.z(),
+                c->extent_max_m - c->extent_min_m);
+  }
   EXPECT_EQ(cyl.size(), 3u) << "no false cylinders";
   for (const Pipe& pipe : pipes) {
     const CylinderPrimitive* found = nullptr;

@@ -13,6 +13,7 @@
 #include "artisan/modeling/mesh.h"
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/segmentation.h"
+#include "artisan/modeling/support.h"
 
 namespace artisan::modeling {
 
@@ -32,6 +33,7 @@ struct ReconstructionParams {
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
+  SupportRefinementParams support;
 };
 
 struct StageTiming {
@@ -58,6 +60,8 @@ struct ModelResult {
   std::size_t planar_regions = 0;
   std::size_t quadric_regions = 0;
   std::vector<StageTiming> timings;
+  /// What the support refinement did to each cylinder (empty when disabled).
+  std::vector<SupportRefinement> support_refinements;
   // Intermediate products, for debug images and tests.
   RangeImage smoothed;
   GridMesh mesh;

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// Beyond the paper: each extracted cylinder is refit on the pixels its model explains, not
+/// only on the region that segmentation gave it.
+///
+/// Which pixels end up in a pipe's region depends on their noise: region growing keeps the
+/// pixels that agree with the planes and quadrics being merged and leaves out the others, most
+/// often near the silhouette where neighbouring ranges differ most. Fitting the survivors is a
+/// fit to a noise-selected sample, biased like any truncated sample (measured on the testbed's
+/// pipe B at 6 cm noise, 16 frames: +5 mm mean radius error over seeds, 3x its stated sigma).
+/// The support is therefore chosen again by the model itself: every pixel of the averaged
+/// image whose ray meets the cylinder within its extent and whose range lies within a wide,
+/// symmetric gate of the hit range (so no side of the noise is preferred), and the cylinder is
+/// refit on those by the along-ray maximum-likelihood fit (fitCylinderAlongRays), a few
+/// rounds. A pixel whose ray meets the cylinder sees the cylinder unless something is in front
+/// of it, which the gate rejects.
+
+#include <vector>
+
+#include "artisan/modeling/primitive.h"
+#include "artisan/modeling/range_image.h"
+#include "artisan/modeling/uncertainty.h"
+
+namespace artisan::modeling {
+
+struct SupportRefinementParams {
+  bool enabled = true;
+  /// Gate on |measured - hit range|, in sigmas of the pixel's range noise. > 0. Default 3.5:
+  /// wide enough that the truncation of Gaussian noise moves nothing (0.05% of a pipe's own
+  /// pixels fall outside), narrow enough to reject what stands in front of or behind the pipe.
+  double gate_sigma = 3.5;
+  /// Refit rounds (support chosen again by each round's model), >= 1.
+  int rounds = 3;
+  /// A refit is kept only when its support holds at least this fraction of the region's own
+  /// points (the model lost the pipe otherwise). Range (0, 1].
+  double min_support_fraction = 0.5;
+  /// Each round may extend the cylinder along its axis by this many radii at either end, where
+  /// the pipe goes on beyond its segmented region. >= 0.
+  double extent_growth_radii = 1.0;
+  /// Rays passing within this many pixel footprints (range x angular pitch) of the model's
+  /// silhouette are left out. >= 0.
+  double silhouette_band_px = 1.0;
+  /// ... but only for pipes of at least this many bands' radius (6 footprints across by
+  /// default); thinner ones keep their silhouette rays in every round. >= 0.
+  double min_banded_radius_px = 3.0;
+  AlongRayFitParams fit;
+};
+
+/// What refineCylinderSupport did to one cylinder.
+struct SupportRefinement {
+  std::size_t primitive = 0;  ///< index into the primitives
+  std::size_t region_points = 0;
+  std::size_t support_points = 0;
+  double radius_before_m = 0.0;
+  double radius_after_m = 0.0;
+  bool refit = false;  ///< false: kept as extracted (too little support, or the fit failed)
+  std::vector<std::size_t> pixels;  ///< the support of the final refit (image pixel indices)
+};
+
+/// Refits every cylinder of `primitives` in place on its model-chosen support in `image` (the
+/// temporally averaged range image the cylinders were extracted from; per-pixel sigma_px when
+/// set, else `sigma_m`). Planes and quadrics are left alone. Throws artisan::Error on invalid
+/// params or a non-positive sigma_m.
+std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
+                                                     const RangeImage& image, double sigma_m,
+                                                     const SupportRefinementParams& params);
+
+}  // namespace artisan::modeling

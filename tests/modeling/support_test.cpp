@@ -1,0 +1,113 @@
+// The support refinement (modeling/support.h): a cylinder whose segmented region took in the
+// pixels of a tee's branch comes out too wide; refit on the pixels its own model explains, it
+// comes back to the truth. Synthetic scans (tests/modeling/testbed.h), fixed seeds.
+#include "artisan/modeling/support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "artisan/modeling/range_image.h"
+#include "testbed.h"
+
+namespace artisan::modeling {
+namespace {
+
+constexpr double kPaperSigmaM = 0.06;  // per frame
+constexpr int kFrames = 16;
+
+RangeImage averagedTestbed(std::uint64_t seed) {
+  const testing::Testbed tb = testing::makeTestbed(kPaperSigmaM);
+  const auto frames = testing::scanFrames(tb.scene, tb.scanner, kFrames, seed);
+  return averageFrames(frames, resolveRoi({}, frames.front().width, frames.front().height), {});
+}
+
+/// Pipe B of the testbed (horizontal along y at 5 m, A rising from it at y = 0.4) as a biased
+/// extraction leaves it: 12 mm too wide with its front surface where the data put it.
+Primitive biasedPipeB() {
+  CylinderPrimitive c;
+  c.axis_direction_F = Eigen::Vector3d::UnitY();
+  c.radius_m = testing::kRadiusB + 0.012;
+  c.axis_point_F = Eigen::Vector3d(5.0 + 0.012, 0.0, 0.0);
+  c.extent_min_m = -1.3;
+  c.extent_max_m = 1.3;
+  Primitive p;
+  p.id = "cyl-1";
+  p.shape = c;
+  p.point_count = 900;
+  return p;
+}
+
+TEST(SupportRefinement, BiasedPipeOfATeeComesBackToItsRadius) {
+  double sum_abs = 0;
+  constexpr int kSeeds = 4;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RangeImage image = averagedTestbed(static_cast<std::uint64_t>(seed));
+    std::vector<Primitive> prims{biasedPipeB()};
+    const auto report = refineCylinderSupport(prims, image, kPaperSigmaM / std::sqrt(kFrames), {});
+    ASSERT_EQ(report.size(), 1u);
+    ASSERT_TRUE(report[0].refit) << "seed " << seed;
+    const auto& c = std::get<CylinderPrimitive>(prims[0].shape);
+    const double err = c.radius_m - testing::kRadiusB;
+    std::printf("seed %d: support %zu px, radius %.1f mm -> %.1f mm (true %.1f), sigma %.1f mm\n",
+                seed, report[0].support_points, 1e3 * report[0].radius_before_m, 1e3 * c.radius_m,
+                1e3 * testing::kRadiusB, 1e3 * prims[0].sigma_radius_m);
+    // 1.5 cm averaged noise on a pipe 8 pixels across: the fit's sigma is about 1 mm.
+    EXPECT_LT(std::abs(err), 0.004) << "seed " << seed;
+    EXPECT_LT(std::abs(c.axis_direction_F.dot(Eigen::Vector3d::UnitY())) - 1.0, 1e-9);
+    EXPECT_LT(std::abs(c.axis_point_F.x() - 5.0), 0.005) << "seed " << seed;
+    EXPECT_EQ(report[0].pixels.size(), report[0].support_points);
+    sum_abs += std::abs(err);
+  }
+  EXPECT_LT(sum_abs / kSeeds, 0.002);
+}
+
+TEST(SupportRefinement, PlanesAreLeftAloneAndDisabledDoesNothing) {
+  const RangeImage image = averagedTestbed(1);
+  Primitive plane;
+  plane.shape = PlanePrimitive{Eigen::Vector3d(-1, 0, 0), -6.0, {}};
+  std::vector<Primitive> prims{plane, biasedPipeB()};
+  SupportRefinementParams off;
+  off.enabled = false;
+  EXPECT_TRUE(refineCylinderSupport(prims, image, 0.015, off).empty());
+  EXPECT_DOUBLE_EQ(std::get<CylinderPrimitive>(prims[1].shape).radius_m, testing::kRadiusB + 0.012);
+  const auto report = refineCylinderSupport(prims, image, 0.015, {});
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_EQ(report[0].primitive, 1u);
+  EXPECT_DOUBLE_EQ(std::get<PlanePrimitive>(prims[0].shape).offset_m, -6.0);
+}
+
+TEST(SupportRefinement, ACylinderWithNothingUnderItIsKeptAsItWas) {
+  const RangeImage image = averagedTestbed(1);
+  Primitive p = biasedPipeB();
+  auto& c = std::get<CylinderPrimitive>(p.shape);
+  c.axis_point_F = Eigen::Vector3d(3.0, 5.0, 2.0);  // out of the field of view
+  std::vector<Primitive> prims{p};
+  const auto report = refineCylinderSupport(prims, image, 0.015, {});
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_FALSE(report[0].refit);
+  EXPECT_TRUE(report[0].pixels.empty());
+  EXPECT_EQ(std::get<CylinderPrimitive>(prims[0].shape).axis_point_F, c.axis_point_F);
+}
+
+TEST(SupportRefinement, BadParamsAreErrors) {
+  const RangeImage image = averagedTestbed(1);
+  std::vector<Primitive> prims{biasedPipeB()};
+  SupportRefinementParams p;
+  p.gate_sigma = 0;
+  EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
+  p = {};
+  p.rounds = 0;
+  EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
+  p = {};
+  p.min_support_fraction = 1.5;
+  EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
+  EXPECT_THROW(refineCylinderSupport(prims, image, std::nan(""), {}), Error);
+  EXPECT_THROW(refineCylinderSupport(prims, image, -1.0, {}), Error);
+}
+
+}  // namespace
+}  // namespace artisan::modeling
