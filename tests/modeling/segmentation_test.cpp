@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <numeric>
 #include <queue>
+#include <tuple>
 #include <unordered_map>
 
 #include "artisan/modeling/range_image.h"
@@ -138,8 +139,17 @@ GridMesh testbedMesh(int frames, double sigma_per_frame_m, unsigned seed) {
 TEST(PlanarSegmentation, MergesExactlyAsThePlainGlobalRegionGrowing) {
   // The benchmark's frame (16 averaged frames) and a noisier single frame; a lower threshold
   // stops in the middle of the merging instead of near its end.
-  for (const auto& [frames, threshold] : {std::pair{16, 16.0}, {1, 16.0}, {1, 4.0}}) {
-    const GridMesh mesh = testbedMesh(frames, 0.06, 1);
+  // The last case weighs the left half's vertices 4 (half the noise): single-vertex regions
+  // there already have plane fits, so the initial links have costs of their own.
+  for (const auto& [frames, threshold, heavy] :
+       {std::tuple{16, 16.0, false}, {1, 16.0, false}, {1, 4.0, false}, {16, 16.0, true}}) {
+    GridMesh mesh = testbedMesh(frames, 0.06, 1);
+    if (heavy) {
+      mesh.sigma_px.assign(mesh.size(), static_cast<float>(mesh.sigma_m));
+      for (std::size_t i = 0; i < mesh.size(); i += 2) {
+        if (static_cast<int>(i) % mesh.width < mesh.width / 2) mesh.sigma_px[i] *= 0.5f;
+      }
+    }
     PlanarSegmentationParams params;
     params.merge_threshold_sigma2 = threshold;
     std::size_t merges = 0;
