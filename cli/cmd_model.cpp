@@ -34,6 +34,7 @@ struct ModelOptions {
   std::string output;
   bool json = false;
   bool timings = false;
+  bool refine_poses = false;
   double sigma_m = 0.0;
 };
 
@@ -83,7 +84,7 @@ void runModel(const ModelOptions& o) {
         "--segmentation, --debug-dir and --unexplained-points need frames of one pose (got "
         "several viewpoints)");
     MultiViewSummary summary;
-    twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary);
+    twin::WorldModel world = reconstructMultiView(o.scans, params, {}, &summary, o.refine_poses);
     twin::connectPipes(world);
     twin::saveWorld(world, o.output);
     guard.commit();
@@ -92,6 +93,8 @@ void runModel(const ModelOptions& o) {
     for (const std::string& note : summary.notes) std::printf("  %s\n", note.c_str());
     return;
   }
+  if (o.refine_poses)
+    std::printf("--refine-poses: all frames share one pose, nothing to register\n");
   const modeling::ModelResult result = modeling::reconstruct(frames, params);
 
   twin::WorldModel world;
@@ -228,6 +231,9 @@ void addModelCommand(CLI::App& app) {
                   "artisan plan --obstacle-points");
   cmd->add_flag("--json", options->json, "Print the result as JSON");
   cmd->add_flag("--timings", options->timings, "Print the CPU and wall time of each stage");
+  cmd->add_flag("--refine-poses", options->refine_poses,
+                "Several poses: register each view onto the first (point-to-plane ICP) before "
+                "fusing, for poses known only approximately; prints each correction");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -2,11 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
+#include "artisan/modeling/registration.h"
 
 namespace artisan::cli {
 
@@ -35,7 +37,7 @@ std::vector<std::vector<std::size_t>> groupByViewpoint(const std::vector<Organiz
 twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
                                       const modeling::ReconstructionParams& params,
                                       const modeling::FusionParams& fusion,
-                                      MultiViewSummary* summary) {
+                                      MultiViewSummary* summary, bool refine_poses) {
   ARTISAN_THROW_UNLESS(!pcd_paths.empty(), "reconstructMultiView: no scans");
   std::vector<OrganizedScan> scans;
   scans.reserve(pcd_paths.size());
@@ -43,6 +45,8 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
   const auto groups = groupByViewpoint(scans, params.averaging.max_pose_difference_m);
   std::vector<modeling::ViewModel> views;
   std::vector<std::vector<std::string>> view_files;
+  std::vector<std::string> notes;
+  modeling::RangeImage reference;  // the first view's averaged image, for pose refinement
   for (const auto& g : groups) {
     throwIfCancelled("multi-view modeling");
     std::vector<OrganizedScan> frames;
@@ -50,6 +54,35 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
     for (std::size_t i : g) {
       frames.push_back(scans[i]);
       files.push_back(pcd_paths[i]);
+    }
+    if (refine_poses) {
+      const modeling::PixelRect all =
+          modeling::resolveRoi({}, frames.front().width, frames.front().height);
+      modeling::RangeImage averaged = modeling::averageFrames(frames, all, params.averaging);
+      if (views.empty()) {
+        reference = std::move(averaged);
+      } else {
+        const modeling::Registration reg = modeling::registerViews(reference, averaged);
+        char buf[512];
+        if (reg.ok) {
+          for (OrganizedScan& f : frames) {
+            for (Eigen::Vector3f& p : f.p_FP) {
+              if (p.allFinite()) p = (reg.X_FF * p.cast<double>()).cast<float>();
+            }
+            f.X_FS = reg.X_FF * f.X_FS;
+          }
+          std::snprintf(buf, sizeof buf,
+                        "%s: pose corrected by %.1f mm and %.3f deg onto %s (ICP: %zu pairs, "
+                        "rms %.1f mm, %d iterations)",
+                        files.front().c_str(), 1e3 * reg.translation_m,
+                        reg.rotation_rad * 180.0 / M_PI, view_files.front().front().c_str(),
+                        reg.correspondences, 1e3 * reg.rms_m, reg.iterations);
+        } else {
+          std::snprintf(buf, sizeof buf, "%s: pose kept as given (%s)", files.front().c_str(),
+                        reg.reason.c_str());
+        }
+        notes.emplace_back(buf);
+      }
     }
     views.push_back(modeling::reconstructView(frames, params, files.front()));
     view_files.push_back(std::move(files));
@@ -70,7 +103,8 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
   }
   if (summary != nullptr) {
     summary->views = views.size();
-    summary->notes = fused.notes;
+    summary->notes = notes;
+    summary->notes.insert(summary->notes.end(), fused.notes.begin(), fused.notes.end());
   }
   return world;
 }

@@ -28,9 +28,15 @@ struct MultiViewSummary {
 /// `fusion` and returns the world model (source_scans of each primitive: the files of the views
 /// it came from). One pose: the views' primitives refit on their own points (the same as a
 /// single reconstruction, with along-ray covariances). Throws artisan::Error on unreadable files.
+///
+/// With `refine_poses`, each view after the first is registered onto the first
+/// (modeling/registration.h, point-to-plane ICP on their averaged images) before it is
+/// modelled, and its frames are moved by the correction; each correction (or why there was
+/// none) is reported in the summary's notes.
 twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
                                       const modeling::ReconstructionParams& params,
                                       const modeling::FusionParams& fusion = {},
-                                      MultiViewSummary* summary = nullptr);
+                                      MultiViewSummary* summary = nullptr,
+                                      bool refine_poses = false);
 
 }  // namespace artisan::cli

@@ -5,10 +5,13 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "../test_files.h"
+#include "artisan/common/pcd_io.h"
 #include "artisan/modeling/fusion.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/scenes/scene_file.h"
@@ -126,6 +129,109 @@ TEST(MultiView, TestbedThreePosesBeatOne) {
               one.mean_abs_radius_error_m <= kOneViewTarget_m ? "met" : "NOT MET",
               three.mean_abs_radius_error_m * 1e3, kThreeViewTarget_m * 1e3,
               three.mean_abs_radius_error_m <= kThreeViewTarget_m ? "met" : "NOT MET");
+}
+
+}  // namespace
+}  // namespace artisan
+
+namespace artisan {
+namespace {
+
+std::string runCapture(const std::string& args) {
+  const std::string cmd = std::string(ARTISAN_CLI) + " " + args + " 2>&1";
+  std::string out;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, pipe) != nullptr) out += buf;
+  pclose(pipe);
+  return out;
+}
+
+// `artisan model --refine-poses`: the left view's files carry a pose 4 cm and 1.2 deg off (its
+// points placed in F through that wrong pose, as a robot's odometry would). ICP must report a
+// correction of that size and the fused model must be as good as with the true pose.
+TEST(MultiView, RefinePosesCorrectsAnApproximatePose) {
+  const scenes::Scene scene =
+      scenes::loadScene(std::string(ARTISAN_SOURCE_DIR) + "/scenes/testbed/testbed.yaml");
+  const sensorsim::Scanner scanner(scene);
+  const auto dir = test_files::scratchDir("multiview", "refine-poses");
+  Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+  error.linear() =
+      Eigen::AngleAxisd(1.2 * M_PI / 180.0, Eigen::Vector3d(0.2, 0.3, 1.0).normalized())
+          .toRotationMatrix();
+  error.translation() = Eigen::Vector3d(0.03, -0.02, 0.015);
+  std::string exact_args;
+  std::string off_args;
+  for (const char* pose_name : {"front", "left"}) {
+    const scenes::SensorPose* pose = nullptr;
+    for (const auto& p : scene.sensor_poses) {
+      if (p.name == pose_name) pose = &p;
+    }
+    ASSERT_NE(pose, nullptr);
+    int k = 0;
+    for (auto& f : scanner.scanSequence(pose->X_WS, 8, kSeed)) {
+      const std::string name = std::string(pose_name) + "-" + std::to_string(k++);
+      writePcd(dir / (name + ".pcd"), f.scan);
+      exact_args += " " + (dir / (name + ".pcd")).string();
+      if (std::string(pose_name) == "left") {
+        for (auto& p : f.scan.p_FP) {
+          if (p.allFinite()) p = (error * p.cast<double>()).cast<float>();
+        }
+        f.scan.X_FS = error * f.scan.X_FS;
+        writePcd(dir / (name + "-off.pcd"), f.scan);
+        off_args += " " + (dir / (name + "-off.pcd")).string();
+      } else {
+        off_args += " " + (dir / (name + ".pcd")).string();
+      }
+    }
+  }
+  const std::string out =
+      runCapture("model" + off_args + " --refine-poses -o " + (dir / "refined.json").string());
+  std::printf("%s", out.c_str());
+  const auto at = out.find("pose corrected by ");
+  ASSERT_NE(at, std::string::npos) << out;
+  double mm = 0;
+  double deg = 0;
+  ASSERT_EQ(std::sscanf(out.c_str() + at, "pose corrected by %lf mm and %lf deg", &mm, &deg), 2);
+  // The rotation is undone to a tenth of a degree. The translation is only partly seen: the
+  // testbed (a wall, a floor, pipes along y) does not fix translation along y, and sliding
+  // along the pipes and the wall changes none of the primitives; so it is printed, not checked.
+  EXPECT_NEAR(deg, 1.2, 0.1);
+  std::printf("translation of the correction %.1f mm (the error's: %.1f mm)\n", mm,
+              1e3 * error.inverse().translation().norm());
+  EXPECT_EQ(std::system((std::string(ARTISAN_CLI) + " eval " + (dir / "refined.json").string() +
+                         " --truth testbed > " + (dir / "refined.txt").string())
+                            .c_str()),
+            0);
+  EXPECT_EQ(
+      std::system((std::string(ARTISAN_CLI) + " model" + off_args + " -o " +
+                   (dir / "off.json").string() + " > /dev/null && " + ARTISAN_CLI + " eval " +
+                   (dir / "off.json").string() + " --truth testbed > " + (dir / "off.txt").string())
+                      .c_str()),
+      0);
+  const std::string refined = test_files::readBytes(dir / "refined.txt");
+  const std::string off = test_files::readBytes(dir / "off.txt");
+  std::printf("refined:\n%s\nwithout refinement:\n%s\n", refined.c_str(), off.c_str());
+  // Pipe C (13 cm, seen from both poses) comes out as from exact poses: within 3 mm.
+  const auto radiusError = [](const std::string& text) -> double {
+    const auto row = text.find("pipe-C");
+    double true_cm = 0;
+    double found_cm = 0;
+    double err_mm = std::nan("");
+    char pixels[32];
+    char id[32];
+    if (row == std::string::npos ||
+        std::sscanf(text.c_str() + row, "pipe-C %*s %lf %31s %31s %lf %lf", &true_cm, pixels, id,
+                    &found_cm, &err_mm) != 5) {
+      return std::nan("");
+    }
+    return err_mm;
+  };
+  const double refined_err_mm = radiusError(refined);
+  ASSERT_TRUE(std::isfinite(refined_err_mm)) << refined;
+  EXPECT_LT(std::abs(refined_err_mm), 3.0);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
