@@ -88,6 +88,18 @@ void runModel(const ModelOptions& o) {
     twin::connectPipes(world);
     twin::saveWorld(world, o.output);
     guard.commit();
+    if (o.json) {
+      nlohmann::json j;
+      j["output"] = o.output;
+      j["views"] = summary.views;
+      j["notes"] = summary.notes;
+      const nlohmann::json written = nlohmann::json::parse(twin::worldToJsonString(world));
+      j["primitives"] = written["primitives"];
+      if (written.contains("joints")) j["joints"] = written["joints"];
+      j["pipe_runs"] = modeling::pipeRuns(world.joints);
+      std::printf("%s\n", j.dump(2).c_str());
+      return;
+    }
     std::printf("%zu views fused into %zu primitives; wrote %s\n", summary.views,
                 world.primitives.size(), o.output.c_str());
     for (const std::string& note : summary.notes) std::printf("  %s\n", note.c_str());

@@ -72,10 +72,11 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
             f.X_FS = reg.X_FF * f.X_FS;
           }
           std::snprintf(buf, sizeof buf,
-                        "%s: pose corrected by %.1f mm and %.3f deg onto %s (ICP: %zu pairs, "
-                        "rms %.1f mm, %d iterations)",
+                        "%s: pose corrected by %.1f mm and %.3f deg (sigma %.1f mm, %.3f deg) "
+                        "onto %s (ICP: %zu pairs, rms %.1f mm, %d iterations)",
                         files.front().c_str(), 1e3 * reg.translation_m,
-                        reg.rotation_rad * 180.0 / M_PI, view_files.front().front().c_str(),
+                        reg.rotation_rad * 180.0 / M_PI, 1e3 * reg.sigma_translation_m,
+                        reg.sigma_rotation_rad * 180.0 / M_PI, view_files.front().front().c_str(),
                         reg.correspondences, 1e3 * reg.rms_m, reg.iterations);
         } else {
           std::snprintf(buf, sizeof buf, "%s: pose kept as given (%s)", files.front().c_str(),

@@ -172,6 +172,13 @@ Registration registerViews(const RangeImage& fixed, const RangeImage& moving,
         return out;
       }
     }
+    // Uncertainty of the pose from this iteration's pairs: s^2 H^-1, s the residual RMS.
+    {
+      const Eigen::Matrix<double, 6, 6> cov =
+          out.rms_m * out.rms_m * h.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+      out.sigma_rotation_rad = std::sqrt(std::max(0.0, cov.block<3, 3>(0, 0).trace()));
+      out.sigma_translation_m = std::sqrt(std::max(0.0, cov.block<3, 3>(3, 3).trace()));
+    }
     const Eigen::Matrix<double, 6, 1> x = h.ldlt().solve(-g);
     if (!x.allFinite()) {
       out.reason = "singular normal equations";

@@ -48,6 +48,14 @@ struct Registration {
   double translation_m = 0.0;  ///< |translation of the correction|
   double rotation_rad = 0.0;   ///< angle of the correction's rotation
   double rms_m = 0.0;          ///< point-to-plane RMS of the final pairs
+  /// Standard deviations of the correction from the final pairs (s^2 H^-1 of the
+  /// point-to-plane normal equations, total over the three axes; the translation's about F's
+  /// origin). A LOWER BOUND: it sees the residuals' noise, not the normals' errors or a
+  /// direction the scene barely fixes. Measured: exact poses of an IODOX cell (2 cm, 4 frames)
+  /// gave a correction of 0.088 deg against a stated 0.026 deg; the testbed's unfixed
+  /// translation along its pipes was 32 mm off against a stated 1.4 mm.
+  double sigma_rotation_rad = 0.0;
+  double sigma_translation_m = 0.0;
   std::size_t correspondences = 0;
   int iterations = 0;
 };
