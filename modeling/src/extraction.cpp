@@ -526,6 +526,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   int n_planes = 0;
   int n_cylinders = 0;
   int n_quadrics = 0;
+  int n_spheres = 0;
   for (std::size_t k = 0; k < quadrics.regions.size(); ++k) {
     const QuadricRegion& region = quadrics.regions[k];
     const std::vector<Eigen::Vector3d>& pts = points[k];
@@ -654,6 +655,22 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       continue;
     }
     out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
+    if (SphereDecision sphere = classifySphere(use_raw ? raw_points[k] : pts, mesh.p_FS,
+                                               use_raw ? region_raw_sigma_m : region_sigma_m,
+                                               plane_rms_cmp, cmp_sigma_m, params, &normals[k]);
+        sphere.ok) {
+      sphere.primitive.point_count = pts.size();
+      sphere.primitive.region = label;
+      if (!mergeSameSphere(out.primitives, sphere.primitive, use_raw ? raw_points : points,
+                           mesh.p_FS, use_raw ? region_raw_sigma_m : region_sigma_m,
+                           params.sphere)) {
+        sphere.primitive.id = "sph-" + std::to_string(++n_spheres);
+        out.primitives.push_back(std::move(sphere.primitive));
+      }
+      continue;
+    } else if (sphere.candidate) {
+      out.rejected.push_back({label, "sphere", sphere.reason, pts.size()});
+    }
     if (plane_rms <= params.max_plane_rms_sigma * region_vertex_sigma_m) {
       emitPlane();
       continue;

@@ -220,6 +220,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
   int next_cyl = 1;
   int next_plane = 1;
   int next_quad = 1;
+  int next_sphere = 1;
+  int next_box = 1;
   for (const std::vector<int>& g : groups) {
     if (g.empty()) continue;
     FusedPrimitive fused;
@@ -280,6 +282,10 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
           out.notes.push_back(fused.primitive.id + ": plane refit failed; kept a member");
         }
       }
+    } else if (std::holds_alternative<SpherePrimitive>(fused.primitive.shape)) {
+      fused.primitive.id = "sph-" + std::to_string(next_sphere++);  // not merged across views
+    } else if (std::holds_alternative<BoxPrimitive>(fused.primitive.shape)) {
+      fused.primitive.id = "box-" + std::to_string(next_box++);  // not merged across views
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);
     }

@@ -93,6 +93,7 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.timings.push_back(clock.lap("primitive extraction"));
   throwIfCancelled("modeling (after primitive extraction)");
   out.primitives = std::move(extraction.primitives);
+  findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);
   if (params.support.enabled) {
     out.support_refinements =
         refineCylinderSupport(out.primitives, averaged, out.sigma_m, params.support);

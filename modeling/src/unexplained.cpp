@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
+#include <variant>
 
 #include "artisan/common/error.h"
 
@@ -17,7 +18,12 @@ std::vector<Eigen::Vector3d> unexplainedPoints(const ModelResult& result,
   const std::vector<int>& labels = result.quadric_labels;
   ARTISAN_DEMAND(labels.size() == image.size());
   std::unordered_set<int> explained;
-  for (const Primitive& p : result.primitives) explained.insert(p.region);
+  for (const Primitive& p : result.primitives) {
+    explained.insert(p.region);
+    if (const auto* box = std::get_if<BoxPrimitive>(&p.shape)) {
+      explained.insert(box->face_regions.begin(), box->face_regions.end());
+    }
+  }
   std::unordered_map<int, std::size_t> region_size;
   for (int label : labels) {
     if (label >= 0) ++region_size[label];

@@ -30,9 +30,22 @@ struct Cylinder {
   double length;
 };
 
+struct Sphere {
+  Eigen::Vector3d center;
+  double radius;
+};
+
+/// A solid box: centre and edges along X.linear()'s columns, full sizes.
+struct Box {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size{1, 1, 1};
+};
+
 struct Scene {
   std::vector<Rectangle> rectangles;
   std::vector<Cylinder> cylinders;
+  std::vector<Sphere> spheres;
+  std::vector<Box> boxes;
 
   /// Distance along the ray to the first hit, if any.
   [[nodiscard]] std::optional<double> cast(const Eigen::Vector3d& o,
@@ -65,6 +78,34 @@ struct Scene {
           break;
         }
       }
+    }
+    for (const Sphere& s : spheres) {
+      const Eigen::Vector3d w = o - s.center;
+      const double b = d.dot(w);
+      const double disc = b * b - d.squaredNorm() * (w.squaredNorm() - s.radius * s.radius);
+      if (disc < 0) continue;
+      const double t = (-b - std::sqrt(disc)) / d.squaredNorm();
+      if (t > 0 && t < best) best = t;
+    }
+    for (const Box& bx : boxes) {
+      // Slabs in the box frame.
+      const Eigen::Vector3d ol = bx.X.inverse() * o;
+      const Eigen::Vector3d dl = bx.X.linear().transpose() * d;
+      double t0 = 0.0, t1 = std::numeric_limits<double>::infinity();
+      bool hit = true;
+      for (int a = 0; a < 3 && hit; ++a) {
+        const double h = 0.5 * bx.size[a];
+        if (std::abs(dl[a]) < 1e-14) {
+          hit = std::abs(ol[a]) <= h;
+          continue;
+        }
+        double ta = (-h - ol[a]) / dl[a], tb = (h - ol[a]) / dl[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        hit = t0 <= t1;
+      }
+      if (hit && t0 > 0 && t0 < best) best = t0;
     }
     if (std::isfinite(best)) return best;
     return std::nullopt;

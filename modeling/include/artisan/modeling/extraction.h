@@ -19,6 +19,7 @@
 #include "artisan/modeling/mesh.h"
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/segmentation.h"
+#include "artisan/modeling/sphere.h"
 
 namespace artisan::modeling {
 
@@ -68,11 +69,13 @@ struct ExtractionParams {
   /// precision is limited by the arc and the noise long before that.
   std::size_t max_refinement_points = 1500;
   QuadricNormalization normalization = QuadricNormalization::kTaubin;
+  /// A non-flat region whose cylinder is rejected is tried as a sphere (modeling/sphere.h).
+  SphereParams sphere;
 };
 
 struct RejectedCandidate {
   int region = -1;     ///< quadric region label
-  std::string kind;    ///< "plane", "cylinder"
+  std::string kind;    ///< "plane", "cylinder", "sphere"
   std::string reason;  ///< e.g. "arc too short: 0.31 rad < 0.6 rad"
   std::size_t point_count = 0;
 };

@@ -3,6 +3,7 @@
 /// The geometric primitives the modeling core reports, in the scan file's frame F.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -39,15 +40,36 @@ struct QuadricPrimitive {
   Eigen::Matrix<double, 10, 1> coefficients = Eigen::Matrix<double, 10, 1>::Zero();
 };
 
-using PrimitiveShape = std::variant<PlanePrimitive, CylinderPrimitive, QuadricPrimitive>;
+/// A sphere: centre and radius, metres in F (modeling/sphere.h: found in a curved region whose
+/// quadric is an ellipsoid, refined along the sensor's rays).
+struct SpherePrimitive {
+  Eigen::Vector3d center_F = Eigen::Vector3d::Zero();
+  double radius_m = 0.0;
+};
+
+/// A rectangular box assembled from 2 or 3 mutually perpendicular small planar faces meeting
+/// along edges (modeling/boxes.h: control boxes, skids). Frame B is centred in the box with its
+/// edges along x_B, y_B, z_B; size_m holds the full edge lengths along those axes. The planes
+/// it was made of are replaced by the box in the model; their ids and regions are kept here.
+struct BoxPrimitive {
+  Eigen::Isometry3d X_FB = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
+  /// Ids of the plane primitives that were its visible faces ("pl-3", ...): 2 or 3 of them.
+  std::vector<std::string> face_ids;
+  /// Their segmentation regions (quadric labels), one per face, for the pixels it explains.
+  std::vector<int> face_regions;
+};
+
+using PrimitiveShape = std::variant<PlanePrimitive, CylinderPrimitive, QuadricPrimitive,
+                                    SpherePrimitive, BoxPrimitive>;
 
 /// One primitive and the evidence behind it.
 struct Primitive {
-  std::string id;  ///< "pl-1", "cyl-3", "quad-2"
+  std::string id;  ///< "pl-1", "cyl-3", "quad-2", "sph-1", "box-1"
   PrimitiveShape shape;
   double fit_rms_m = 0.0;  ///< RMS of the point residuals of the final fit, metres
   std::size_t point_count = 0;
-  int region = -1;  ///< label of the segmented region it came from
+  int region = -1;  ///< label of the segmented region it came from (a box: its first face's)
   /// 1-sigma uncertainties where the fit provides them (NaN when unknown).
   double sigma_radius_m = std::numeric_limits<double>::quiet_NaN();
   double sigma_axis_rad = std::numeric_limits<double>::quiet_NaN();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "artisan/common/organized_scan.h"
+#include "artisan/modeling/boxes.h"
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/mesh.h"
 #include "artisan/modeling/range_image.h"
@@ -34,6 +35,7 @@ struct ReconstructionParams {
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
   SupportRefinementParams support;
+  BoxParams boxes;  ///< boxes from perpendicular planar faces, right after extraction
 };
 
 struct StageTiming {

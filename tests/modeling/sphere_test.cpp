@@ -1,0 +1,171 @@
+#include "artisan/modeling/sphere.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "artisan/modeling/extraction.h"
+#include "artisan/modeling/reconstruct.h"
+#include "synthetic_scan.h"
+
+namespace artisan::modeling {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+/// Points of the visible cap of a sphere seen from the origin, each with along-ray noise.
+std::vector<Eigen::Vector3d> capPoints(const Eigen::Vector3d& c, double r, double sigma_m,
+                                       unsigned seed, int n = 600) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma_m);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> out;
+  const double angular = std::asin(r / c.norm());
+  const Eigen::Vector3d axis = c.normalized();
+  const Eigen::Vector3d e1 = axis.unitOrthogonal();
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  while (static_cast<int>(out.size()) < n) {
+    const double a = uni(rng) * angular, b = uni(rng) * angular;
+    const Eigen::Vector3d u = (axis + std::tan(a) * e1 + std::tan(b) * e2).normalized();
+    const double t = sphereHitRange(Eigen::Vector3d::Zero(), u, c, r);
+    const Eigen::Vector3d w = -c;
+    if (std::pow(u.dot(w), 2) - (w.squaredNorm() - r * r) < 0) continue;  // a miss
+    out.push_back((t + noise(rng)) * u);
+  }
+  return out;
+}
+
+TEST(SphereHitRange, HitsAndExtendsThroughTheSilhouette) {
+  const Eigen::Vector3d c(5, 0, 0);
+  EXPECT_NEAR(sphereHitRange(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), c, 0.25), 4.75,
+              1e-12);
+  // A ray tangent to the sphere: both branches meet at the tangent range.
+  const double tangent_angle = std::asin(0.25 / 5.0);
+  const Eigen::Vector3d u(std::cos(tangent_angle), std::sin(tangent_angle), 0);
+  const double t_tan = std::sqrt(25.0 - 0.0625);
+  EXPECT_NEAR(sphereHitRange(Eigen::Vector3d::Zero(), u, c, 0.25), t_tan, 1e-6);
+  const Eigen::Vector3d u_miss =
+      Eigen::Vector3d(std::cos(tangent_angle * 1.2), std::sin(tangent_angle * 1.2), 0);
+  EXPECT_GT(sphereHitRange(Eigen::Vector3d::Zero(), u_miss, c, 0.25), t_tan);
+}
+
+TEST(QuadricSphere, SphereCapIsAnEllipsoidACylinderIsNot) {
+  const auto pts = capPoints(Eigen::Vector3d(5, 0.3, 0.2), 0.25, 0.001, 1);
+  const QuadricSphere qs = quadricSphere(pts, {});
+  ASSERT_TRUE(qs.ok) << qs.reason;
+  EXPECT_NEAR(qs.sphere.radius_m, 0.25, 0.02);
+  // A cylinder's patch (axis z): one eigenvalue near zero.
+  std::vector<Eigen::Vector3d> cyl;
+  for (int i = 0; i < 400; ++i) {
+    const double a = std::numbers::pi * (0.6 + 0.8 * (i % 20) / 19.0);
+    cyl.emplace_back(5 + 0.2 * std::cos(a), 0.2 * std::sin(a), 0.05 * (i / 20) - 0.5);
+  }
+  EXPECT_FALSE(quadricSphere(cyl, {}).ok);
+}
+
+TEST(FitSphere, AlongRayFitRecoversRadiusAndCentre) {
+  // r 0.25 m at 5 m, 5 mm noise (2 cm per frame averaged over 16 frames).
+  const Eigen::Vector3d c(5, 0.3, 0.2);
+  const double sigma = 0.005;
+  const auto pts = capPoints(c, 0.25, sigma, 7);
+  SpherePrimitive start{c + Eigen::Vector3d(0.05, -0.03, 0.02), 0.2};
+  const SphereFitResult fit = fitSphere(pts, Eigen::Vector3d::Zero(), sigma, start, {});
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  std::printf("sphere fit: radius error %+.2f mm (sigma %.2f mm), centre error %.2f mm\n",
+              1000 * (fit.sphere.radius_m - 0.25), 1000 * fit.sigma_radius_m,
+              1000 * (fit.sphere.center_F - c).norm());
+  EXPECT_LT(std::abs(fit.sphere.radius_m - 0.25), 4 * fit.sigma_radius_m + 1e-4);
+  EXPECT_LT((fit.sphere.center_F - c).norm(), 4 * fit.sigma_position_m + 1e-4);
+  EXPECT_LT(fit.rms_m, 1.3 * sigma);
+  EXPECT_GT(fit.sigma_radius_m, 0.0);
+}
+
+TEST(FitSphere, BadInputIsAResultOrAClearError) {
+  const auto pts = capPoints(Eigen::Vector3d(5, 0, 0), 0.25, 0.005, 3);
+  EXPECT_THROW(fitSphere(pts, Eigen::Vector3d::Zero(), 0.0, {Eigen::Vector3d(5, 0, 0), 0.25}, {}),
+               Error);
+  SphereParams bad;
+  bad.min_radius_m = 1.0;
+  bad.max_radius_m = 0.5;
+  EXPECT_THROW(
+      fitSphere(pts, Eigen::Vector3d::Zero(), 0.005, {Eigen::Vector3d(5, 0, 0), 0.25}, bad), Error);
+  const SphereFitResult few = fitSphere({pts[0], pts[1]}, Eigen::Vector3d::Zero(), 0.005,
+                                        {Eigen::Vector3d(5, 0, 0), 0.25}, {});
+  EXPECT_FALSE(few.ok);
+  EXPECT_NE(few.reason.find("too few"), std::string::npos) << few.reason;
+  std::vector<Eigen::Vector3d> nan = pts;
+  nan[3].x() = std::nan("");
+  EXPECT_FALSE(
+      fitSphere(nan, Eigen::Vector3d::Zero(), 0.005, {Eigen::Vector3d(5, 0, 0), 0.25}, {}).ok);
+}
+
+using testing::Rectangle;
+using testing::Scene;
+using testing::SphericalScanner;
+
+/// Floor and back wall, a scanner 1.2 m up looking at the object 5 m away (256 x 256, 60 deg).
+Scene room() {
+  Scene scene;
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(5, 0, 0), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), 4, 4});
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(8, 0, 2), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 4, 2});
+  return scene;
+}
+
+SphericalScanner scanner(double sigma_m) {
+  SphericalScanner s;
+  s.sigma_m = sigma_m;
+  s.X_FS = testing::lookAt(Eigen::Vector3d(0, 0, 1.2), Eigen::Vector3d(5, 0, 0.8));
+  return s;
+}
+
+std::vector<const Primitive*> spheres(const ModelResult& r) {
+  std::vector<const Primitive*> out;
+  for (const Primitive& p : r.primitives) {
+    if (std::holds_alternative<SpherePrimitive>(p.shape)) out.push_back(&p);
+  }
+  return out;
+}
+
+// The task's case: a sphere of r 0.25 m at 5 m, 2 cm noise per frame, 16 frames.
+TEST(Reconstruct, FindsASphereAtTwoCentimetreNoise) {
+  Scene scene = room();
+  const Eigen::Vector3d c(5, 0.2, 1.0);
+  scene.spheres.push_back({c, 0.25});
+  const auto frames = testing::scanFrames(scene, scanner(0.02), 16, 11);
+  const ModelResult r = reconstruct(frames, {});
+  const auto found = spheres(r);
+  std::string why;
+  for (const RejectedCandidate& rc : r.rejected) {
+    if (rc.point_count >= 50) {
+      why += "\n  region " + std::to_string(rc.region) + " (" + std::to_string(rc.point_count) +
+             " points) " + rc.kind + ": " + rc.reason;
+    }
+  }
+  ASSERT_EQ(found.size(), 1u) << "rejected:" << why;
+  const auto& s = std::get<SpherePrimitive>(found[0]->shape);
+  std::printf("sphere: r %.4f m (true 0.25, sigma %.4f), centre error %.1f mm, %zu points\n",
+              s.radius_m, found[0]->sigma_radius_m, 1000 * (s.center_F - c).norm(),
+              found[0]->point_count);
+  EXPECT_NEAR(s.radius_m, 0.25, 0.01);
+  EXPECT_LT((s.center_F - c).norm(), 0.02);
+}
+
+// A pipe is not a sphere, and a plain room has none.
+TEST(Reconstruct, NoSphereFromCylindersOrPlanes) {
+  Scene scene = room();
+  scene.cylinders.push_back({Eigen::Vector3d(5, -1, 0.8), Eigen::Vector3d::UnitY(), 0.13, 2});
+  scene.cylinders.push_back({Eigen::Vector3d(5.5, 0.8, 0), Eigen::Vector3d::UnitZ(), 0.08, 2});
+  const auto frames = testing::scanFrames(scene, scanner(0.02), 16, 12);
+  const ModelResult r = reconstruct(frames, {});
+  EXPECT_TRUE(spheres(r).empty());
+}
+
+}  // namespace
+}  // namespace artisan::modeling
