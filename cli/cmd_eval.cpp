@@ -77,6 +77,40 @@ void runEval(const EvalOptions& o) {
   json false_ids = json::array();
   for (int i : report.false_cylinders) false_ids.push_back(world.primitives[i].primitive.id);
   out["false_cylinders"] = false_ids;
+  // Spheres and boxes, the same way.
+  for (const bool boxes : {false, true}) {
+    const auto& matches = boxes ? report.boxes : report.spheres;
+    json shape_rows = json::array();
+    for (const auto& m : matches) {
+      json row = {{"object", m.truth_name},
+                  {"visible", m.visible},
+                  {"visible_pixels", m.visible_pixels},
+                  {"found", m.primitive >= 0}};
+      if (boxes) {
+        row["true_size_m"] = {m.true_size_m.x(), m.true_size_m.y(), m.true_size_m.z()};
+      } else {
+        row["true_radius_m"] = m.true_size_m.x();
+      }
+      if (m.primitive >= 0) {
+        row["primitive"] = m.primitive_id;
+        row["center_offset_m"] = m.center_offset_m;
+        if (boxes) {
+          row["size_error_m"] = {m.size_error_m.x(), m.size_error_m.y(), m.size_error_m.z()};
+        } else {
+          row["radius_error_m"] = m.size_error_m.x();
+        }
+      }
+      shape_rows.push_back(row);
+    }
+    const std::string kind = boxes ? "boxes" : "spheres";
+    out[kind] = shape_rows;
+    out[kind + "_visible"] = boxes ? report.true_boxes_visible : report.true_spheres_visible;
+    out[kind + "_found"] = boxes ? report.true_boxes_found : report.true_spheres_found;
+    json false_shape_ids = json::array();
+    for (int i : boxes ? report.false_boxes : report.false_spheres)
+      false_shape_ids.push_back(world.primitives[i].primitive.id);
+    out["false_" + kind] = false_shape_ids;
+  }
 
   if (!o.json_output) {
     // "pixels": how many pixels of the label image the object covers (- without one): a
@@ -101,6 +135,32 @@ void runEval(const EvalOptions& o) {
                 report.true_cylinders_visible,
                 visible.empty() ? "(all, no label image)" : "visible",
                 report.false_cylinders.size());
+    for (const bool boxes : {false, true}) {
+      const auto& matches = boxes ? report.boxes : report.spheres;
+      for (const auto& m : matches) {
+        if (!m.visible) continue;
+        const std::string pixels = m.visible_pixels >= 0 ? std::to_string(m.visible_pixels) : "-";
+        // Missed ones are only in --json: a cell has dozens of box-shaped grating bars.
+        if (m.primitive < 0) continue;
+        if (boxes) {
+          std::printf(
+              "%-24s %-8s %7s  %s  true %.3f x %.3f x %.3f m  size err %+.1f %+.1f %+.1f mm  "
+              "centre off %.1f mm\n",
+              m.truth_name.c_str(), "box", pixels.c_str(), m.primitive_id.c_str(),
+              m.true_size_m.x(), m.true_size_m.y(), m.true_size_m.z(), 1000 * m.size_error_m.x(),
+              1000 * m.size_error_m.y(), 1000 * m.size_error_m.z(), 1000 * m.center_offset_m);
+        } else {
+          std::printf(
+              "%-24s %-8s %7s  %s  true r %.2f cm  radius err %+.1f mm  centre off %.1f mm\n",
+              m.truth_name.c_str(), "sphere", pixels.c_str(), m.primitive_id.c_str(),
+              100 * m.true_size_m.x(), 1000 * m.size_error_m.x(), 1000 * m.center_offset_m);
+        }
+      }
+    }
+    std::printf("spheres: %d of %d %s found, %zu false; boxes: %d of %d found, %zu false\n",
+                report.true_spheres_found, report.true_spheres_visible,
+                visible.empty() ? "(all, no label image)" : "visible", report.false_spheres.size(),
+                report.true_boxes_found, report.true_boxes_visible, report.false_boxes.size());
   }
 
   if (!o.segmentation.empty()) {

@@ -47,6 +47,14 @@ std::string describe(const modeling::Primitive& p) {
   } else if (const auto* pl = std::get_if<modeling::PlanePrimitive>(&p.shape)) {
     std::snprintf(buf, sizeof buf, "n (%.3f %.3f %.3f)  d %.4f m", pl->normal_F.x(),
                   pl->normal_F.y(), pl->normal_F.z(), pl->offset_m);
+  } else if (const auto* sp = std::get_if<modeling::SpherePrimitive>(&p.shape)) {
+    std::snprintf(buf, sizeof buf, "sphere r %.4f m  centre (%.3f %.3f %.3f)", sp->radius_m,
+                  sp->center_F.x(), sp->center_F.y(), sp->center_F.z());
+  } else if (const auto* b = std::get_if<modeling::BoxPrimitive>(&p.shape)) {
+    const Eigen::Vector3d c = b->X_FB.translation();
+    std::snprintf(buf, sizeof buf, "box %.3f x %.3f x %.3f m  centre (%.3f %.3f %.3f)  %zu faces",
+                  b->size_m.x(), b->size_m.y(), b->size_m.z(), c.x(), c.y(), c.z(),
+                  b->face_ids.size());
   } else {
     std::snprintf(buf, sizeof buf, "unclassified quadric");
   }

@@ -176,6 +176,21 @@ def world_seeds():
              "status": "rejected"},
         ]}
     write("world", "three-primitives.json", json.dumps(world, indent=1))
+    write("world", "sphere.json", json.dumps({
+        "format": "artisan-world", "version": 1, "units": "m",
+        "primitives": [
+            {"id": "sph-1", "type": "sphere", "center": [5, 0.2, 1.1], "radius": 0.25,
+             "fit_rms": 0.005, "points": 420, "status": "candidate",
+             "sigma": {"radius": 0.001, "axis_deg": None, "position": 0.002},
+             "source": {"scans": ["a.pcd"], "region": 4}}]}, indent=1))
+    write("world", "box.json", json.dumps({
+        "format": "artisan-world", "version": 1, "units": "m",
+        "primitives": [
+            {"id": "box-1", "type": "box", "center": [4, -1, 0.25],
+             "orientation": [0.9238795, 0, 0, 0.3826834], "size": [0.6, 0.4, 0.5],
+             "faces": ["pl-3", "pl-7"], "face_regions": [3, 7], "fit_rms": 0.004,
+             "points": 900, "status": "accepted", "source": {"scans": ["a.pcd"], "region": 3}}]},
+        indent=1))
     write("world", "empty.json", json.dumps({"format": "artisan-world", "version": 1,
                                              "primitives": []}))
 

@@ -26,6 +26,14 @@ void checkPrimitive(const artisan::modeling::Primitive& p) {
   } else if (const auto* plane = std::get_if<PlanePrimitive>(&p.shape)) {
     ARTISAN_DEMAND(std::abs(plane->normal_F.norm() - 1.0) < 1e-9);
     ARTISAN_DEMAND(std::isfinite(plane->offset_m));
+  } else if (const auto* sphere = std::get_if<artisan::modeling::SpherePrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(sphere->center_F.allFinite());
+    ARTISAN_DEMAND(std::isfinite(sphere->radius_m) && sphere->radius_m > 0);
+  } else if (const auto* box = std::get_if<artisan::modeling::BoxPrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(box->X_FB.matrix().allFinite());
+    ARTISAN_DEMAND(box->size_m.allFinite() && box->size_m.minCoeff() > 0);
+    const Eigen::Matrix3d R = box->X_FB.linear();
+    ARTISAN_DEMAND((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
   }
 }
 

@@ -28,7 +28,7 @@ constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE artisan_meta(
   key TEXT PRIMARY KEY NOT NULL,
   value TEXT NOT NULL);
-INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '1');
+INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '2');
 CREATE TABLE worlds(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   label TEXT NOT NULL,
@@ -39,7 +39,7 @@ CREATE TABLE primitives(
   world_id INTEGER NOT NULL REFERENCES worlds(id),
   primitive_id TEXT NOT NULL,
   position INTEGER NOT NULL,
-  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric')),
+  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box')),
   status TEXT NOT NULL CHECK (status IN ('candidate', 'accepted', 'rejected')),
   json TEXT NOT NULL,
   PRIMARY KEY (world_id, primitive_id),
@@ -97,6 +97,9 @@ struct Store::Impl {
   StoreOptions options;
   Connection db;
   bool read_only = false;
+  /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes
+  /// (their primitives table's CHECK lists plane, cylinder and quadric only).
+  mutable long long schema_version = kSchemaVersion;
 
   const std::string& name() const { return db.name(); }
 
@@ -159,6 +162,7 @@ struct Store::Impl {
     ARTISAN_THROW_UNLESS(number <= kSchemaVersion, name(), ": schema version ", number,
                          " is newer than this artisan reads (", kSchemaVersion, ")");
     ARTISAN_THROW_UNLESS(number >= 1, name(), ": unknown schema version '", version, "'");
+    schema_version = number;
     t.commit();
   }
 };
@@ -223,6 +227,15 @@ std::int64_t Store::importWorld(const twin::WorldModel& world, const std::string
   // What is stored must load back: the same checks as a world file (NaN, empty ids, ...).
   twin::worldFromJsonString(text, s.name() + ": world to import");
   const json document = json::parse(text);
+  if (s.schema_version < 2) {
+    for (const auto& primitive : document.at("primitives")) {
+      const std::string type = primitive.at("type").get<std::string>();
+      ARTISAN_THROW_UNLESS(type != "sphere" && type != "box", s.name(),
+                           ": a store of schema version ", s.schema_version, " cannot hold ", type,
+                           " primitives (", primitive.at("id").get<std::string>(),
+                           "): import the world into a new store");
+    }
+  }
 
   Transaction t(s.db, Transaction::Kind::kWrite, kDoing);
   Statement insert_world(

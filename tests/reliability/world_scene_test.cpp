@@ -89,7 +89,7 @@ TEST(HostileWorld, MalformedWorldFilesAreOneLineErrors) {
        world(R"({"id":"p","type":"plane","normal":[0,0,1],"offset":0,)"
              R"("colour":"red"})"),
        "unknown key 'colour'"},
-      {"unknown type", world(R"({"id":"s","type":"sphere"})"), "unknown primitive type"},
+      {"unknown type", world(R"({"id":"s","type":"torus"})"), "unknown primitive type"},
       {"negative points",
        world(R"({"id":"p","type":"plane","normal":[0,0,1],"offset":0,)"
              R"("points":-5})"),

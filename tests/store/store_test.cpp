@@ -122,6 +122,57 @@ TEST(Store, RoundTripGivesBackTheWorld) {
   EXPECT_TRUE(s.loadWorld(s.importWorld(twin::WorldModel{}, "empty", "")).primitives.empty());
 }
 
+// Spheres and boxes (issue 6) go through the store like every other primitive type.
+TEST(Store, SpheresAndBoxesRoundTripAndTakeDecisions) {
+  const fs::path dir = scratchDir("shapes");
+  Store s = Store::open(dir / "cell.db", OpenMode::kCreateIfMissing);
+  twin::WorldModel world;
+  twin::WorldPrimitive sphere;
+  sphere.primitive.id = "sph-1";
+  sphere.primitive.shape = modeling::SpherePrimitive{Eigen::Vector3d(5, 0.2, 1), 0.25};
+  sphere.primitive.sigma_radius_m = 0.001;
+  world.primitives.push_back(sphere);
+  twin::WorldPrimitive box;
+  box.primitive.id = "box-1";
+  modeling::BoxPrimitive b;
+  b.X_FB.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  b.X_FB.translation() = Eigen::Vector3d(4, -1, 0.25);
+  b.size_m = Eigen::Vector3d(0.6, 0.4, 0.5);
+  b.face_ids = {"pl-2", "pl-5", "pl-6"};
+  b.face_regions = {2, 5, 6};
+  box.primitive.shape = b;
+  world.primitives.push_back(box);
+  const std::int64_t id = s.importWorld(world, "shapes", "mem");
+  s.recordDecision(id, "box-1", twin::Status::kAccepted, "matches the drawing", "ann");
+  const twin::WorldModel back = s.loadWorld(id);
+  ASSERT_EQ(back.primitives.size(), 2u);
+  EXPECT_TRUE(
+      std::holds_alternative<modeling::SpherePrimitive>(back.primitives[0].primitive.shape));
+  const auto& bb = std::get<modeling::BoxPrimitive>(back.primitives[1].primitive.shape);
+  EXPECT_NEAR((bb.X_FB.matrix() - b.X_FB.matrix()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(bb.face_ids, b.face_ids);
+  EXPECT_EQ(back.primitives[1].status, twin::Status::kAccepted);
+  EXPECT_EQ(back.primitives[0].status, twin::Status::kCandidate);
+  // A store of schema version 1 (before spheres and boxes) refuses them with a clear error,
+  // and keeps working for the other types.
+  {
+    RawDb raw(dir / "cell.db");
+    raw.exec("UPDATE artisan_meta SET value = '1' WHERE key = 'schema_version'");
+  }
+  Store old = Store::open(dir / "cell.db", OpenMode::kReadWrite);
+  try {
+    old.importWorld(world, "shapes", "mem");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "a store of schema version 1 cannot hold sphere primitives (sph-1)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(old.listWorlds().size(), 1u);
+  EXPECT_EQ(old.loadWorld(id).primitives.size(), 2u);
+}
+
 // Pipe joints go through the store with the world and survive decisions.
 TEST(Store, PipeJointsSurviveTheStoreAndDecisions) {
   const fs::path dir = scratchDir("joints");
@@ -152,7 +203,7 @@ TEST(Store, NewStoreHasTheVersionedSchema) {
   { Store::open(file, OpenMode::kCreateIfMissing); }
   RawDb raw(file);
   EXPECT_EQ(raw.rows("SELECT key, value FROM artisan_meta ORDER BY key"),
-            "format|artisan-store\nschema_version|1\n");
+            "format|artisan-store\nschema_version|2\n");
   EXPECT_EQ(raw.rows("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE "
                      "'sqlite_%' ORDER BY name"),
             "artisan_meta\ndecisions\nprimitives\nworlds\n");
@@ -393,7 +444,7 @@ TEST(Store, CorruptOrForeignFilesGiveOneLineErrorsNamingTheFile) {
        "not an Artisan store (format is 'photos', expected 'artisan-store')"},
       {"newer schema", "newer.db",
        storeWith("UPDATE artisan_meta SET value = '3' WHERE key = 'schema_version'"),
-       "schema version 3 is newer than this artisan reads (1)"},
+       "schema version 3 is newer than this artisan reads (2)"},
       {"garbled schema version", "garbled.db",
        storeWith("UPDATE artisan_meta SET value = '1.5' WHERE key = 'schema_version'"),
        "unknown schema version '1.5'"},

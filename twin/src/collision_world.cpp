@@ -221,6 +221,10 @@ CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorld
                         X_WO,
                         {solid.radius_m, solid.radius_m, solid.length_m}};
       impl.add(std::move(info), std::make_shared<fcl::Cylinderd>(solid.radius_m, solid.length_m));
+    } else if (solid.kind == Solid::Kind::kSphere) {
+      ObstacleInfo info{solid.id, ObstacleKind::kSphere, X_WO,
+                        Eigen::Vector3d::Constant(solid.radius_m)};
+      impl.add(std::move(info), std::make_shared<fcl::Sphered>(solid.radius_m));
     } else {
       ObstacleInfo info{solid.id, ObstacleKind::kPlaneBox, X_WO, solid.box_size_m};
       impl.add(std::move(info), std::make_shared<fcl::Boxd>(solid.box_size_m));

@@ -8,6 +8,105 @@
 #include "artisan/common/error.h"
 
 namespace artisan::twin {
+namespace {
+
+/// Spheres and boxes: greedy one-to-one matching of centres (evaluation.h).
+void evaluateSpheresAndBoxes(const WorldModel& world, const scenes::Scene& truth,
+                             const std::vector<int>& visible_pixels, const EvaluationParams& params,
+                             EvaluationReport& report) {
+  ARTISAN_THROW_UNLESS(
+      params.max_center_offset_m > 0 && params.max_center_offset_size_fraction >= 0,
+      "max_center_offset_m must be > 0 and max_center_offset_size_fraction >= 0");
+  for (const bool boxes : {false, true}) {
+    std::vector<ShapeMatch>& matches = boxes ? report.boxes : report.spheres;
+    struct Pair {
+      std::size_t slot;
+      int primitive;
+      double offset_m;
+    };
+    std::vector<Pair> pairs;
+    std::vector<double> tolerance;
+    for (std::size_t oi = 0; oi < truth.objects.size(); ++oi) {
+      const scenes::Object& object = truth.objects[oi];
+      const auto* sphere = std::get_if<scenes::Sphere>(&object.shape);
+      const auto* box = std::get_if<scenes::Box>(&object.shape);
+      if (boxes ? box == nullptr : sphere == nullptr) continue;
+      ShapeMatch m;
+      m.truth_object = static_cast<int>(oi);
+      m.truth_name = object.name;
+      m.role = object.role;
+      m.true_size_m = boxes ? Eigen::Vector3d(2.0 * box->half_size_m)
+                            : Eigen::Vector3d::Constant(sphere->radius_m);
+      if (!visible_pixels.empty()) {
+        m.visible_pixels = visible_pixels[oi];
+        m.visible = m.visible_pixels >= params.min_visible_pixels;
+      }
+      const double scale = boxes ? 0.5 * m.true_size_m.minCoeff() : sphere->radius_m;
+      const double tol =
+          std::max(params.max_center_offset_m, params.max_center_offset_size_fraction * scale);
+      const std::size_t slot = matches.size();
+      matches.push_back(m);
+      const Eigen::Vector3d c_W = object.X_WO.translation();
+      for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+        const WorldPrimitive& wp = world.primitives[pi];
+        if (wp.status == Status::kRejected) continue;
+        Eigen::Vector3d centre;
+        if (const auto* s = std::get_if<modeling::SpherePrimitive>(&wp.primitive.shape);
+            s != nullptr && !boxes) {
+          centre = s->center_F;
+        } else if (const auto* b = std::get_if<modeling::BoxPrimitive>(&wp.primitive.shape);
+                   b != nullptr && boxes) {
+          centre = b->X_FB.translation();
+        } else {
+          continue;
+        }
+        const double offset = (centre - c_W).norm();
+        if (offset <= tol) pairs.push_back({slot, static_cast<int>(pi), offset});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end(),
+              [](const Pair& a, const Pair& b) { return a.offset_m < b.offset_m; });
+    std::vector<bool> used(world.primitives.size(), false);
+    for (const Pair& p : pairs) {
+      ShapeMatch& m = matches[p.slot];
+      if (m.primitive >= 0 || used[p.primitive]) continue;
+      used[p.primitive] = true;
+      const modeling::Primitive& prim = world.primitives[p.primitive].primitive;
+      m.primitive = p.primitive;
+      m.primitive_id = prim.id;
+      m.center_offset_m = p.offset_m;
+      if (boxes) {
+        const auto& b = std::get<modeling::BoxPrimitive>(prim.shape);
+        const Eigen::Matrix3d R_true = truth.objects[m.truth_object].X_WO.linear();
+        for (int k = 0; k < 3; ++k) {
+          Eigen::Index j = 0;
+          (b.X_FB.linear().transpose() * R_true.col(k)).cwiseAbs().maxCoeff(&j);
+          m.size_error_m[k] = b.size_m[j] - m.true_size_m[k];
+        }
+      } else {
+        const auto& s = std::get<modeling::SpherePrimitive>(prim.shape);
+        m.size_error_m.setConstant(s.radius_m - m.true_size_m.x());
+      }
+      m.max_abs_size_error_m = m.size_error_m.cwiseAbs().maxCoeff();
+    }
+    std::vector<int>& false_ids = boxes ? report.false_boxes : report.false_spheres;
+    for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+      const WorldPrimitive& wp = world.primitives[pi];
+      if (wp.status == Status::kRejected || used[pi]) continue;
+      const bool kind = boxes
+                            ? std::holds_alternative<modeling::BoxPrimitive>(wp.primitive.shape)
+                            : std::holds_alternative<modeling::SpherePrimitive>(wp.primitive.shape);
+      if (kind) false_ids.push_back(static_cast<int>(pi));
+    }
+    for (const ShapeMatch& m : matches) {
+      if (!m.visible) continue;
+      ++(boxes ? report.true_boxes_visible : report.true_spheres_visible);
+      if (m.primitive >= 0) ++(boxes ? report.true_boxes_found : report.true_spheres_found);
+    }
+  }
+}
+
+}  // namespace
 
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
                                    const std::vector<int>& visible_pixels_per_object,
@@ -94,6 +193,7 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
     ++report.true_cylinders_visible;
     if (m.primitive >= 0) ++report.true_cylinders_found;
   }
+  evaluateSpheresAndBoxes(world, truth, visible_pixels_per_object, params, report);
   return report;
 }
 

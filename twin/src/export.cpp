@@ -50,6 +50,9 @@ std::string geometryXml(const Solid& s, bool sdf) {
   if (s.kind == Solid::Kind::kBox) {
     g << (sdf ? "<box><size>" : "<box size=\"") << fmt3(s.box_size_m)
       << (sdf ? "</size></box>" : "\"/>");
+  } else if (s.kind == Solid::Kind::kSphere) {
+    g << (sdf ? "<sphere><radius>" : "<sphere radius=\"") << s.radius_m
+      << (sdf ? "</radius></sphere>" : "\"/>");
   } else if (sdf) {
     g << "<cylinder><radius>" << s.radius_m << "</radius><length>" << s.length_m
       << "</length></cylinder>";
@@ -115,6 +118,8 @@ std::string toMjcf(const WorldModel& world, const ExportParams& params) {
         << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << "\" ";
     if (s.kind == Solid::Kind::kBox) {
       out << "type=\"box\" size=\"" << fmt3(0.5 * s.box_size_m) << "\"/>\n";
+    } else if (s.kind == Solid::Kind::kSphere) {
+      out << "type=\"sphere\" size=\"" << s.radius_m << "\"/>\n";
     } else {
       out << "type=\"cylinder\" size=\"" << s.radius_m << ' ' << 0.5 * s.length_m << "\"/>\n";
     }
@@ -163,6 +168,31 @@ TriangleSoup tessellate(const std::vector<Solid>& solids, int cylinder_segments)
       for (const auto& f : faces) {
         add(f[0], f[1], f[2]);
         add(f[0], f[2], f[3]);
+      }
+    } else if (s.kind == Solid::Kind::kSphere) {
+      // A UV sphere: n segments around z, n / 2 rings, poles shared.
+      const int n = cylinder_segments;
+      const int rings = n / 2;
+      soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(0, 0, -s.radius_m));  // 0: south pole
+      for (int r = 1; r < rings; ++r) {
+        const double polar = M_PI * r / rings;
+        const double z = -s.radius_m * std::cos(polar), rho = s.radius_m * std::sin(polar);
+        for (int i = 0; i < n; ++i) {
+          const double a = 2.0 * M_PI * i / n;
+          soup.vertices_W.push_back(s.X_WG *
+                                    Eigen::Vector3d(rho * std::cos(a), rho * std::sin(a), z));
+        }
+      }
+      soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(0, 0, s.radius_m));  // north pole
+      const int north = 1 + (rings - 1) * n;
+      const auto at = [&](int ring, int i) { return 1 + (ring - 1) * n + (i % n); };
+      for (int i = 0; i < n; ++i) {
+        add(0, at(1, i + 1), at(1, i));
+        add(north, at(rings - 1, i), at(rings - 1, i + 1));
+        for (int r = 1; r + 1 < rings; ++r) {
+          add(at(r, i), at(r, i + 1), at(r + 1, i + 1));
+          add(at(r, i), at(r + 1, i + 1), at(r + 1, i));
+        }
       }
     } else {
       const int n = cylinder_segments;

@@ -81,6 +81,8 @@ PhysicsWorld buildPhysicsWorld(const WorldModel& world, const PhysicsParams& par
     if (solid.kind == Solid::Kind::kBox) {
       // btBoxShape keeps its margin inside the half extents: the outer surface is exact.
       shape = std::make_unique<btBoxShape>(internal::toBt(Eigen::Vector3d(0.5 * solid.box_size_m)));
+    } else if (solid.kind == Solid::Kind::kSphere) {
+      shape = std::make_unique<btSphereShape>(static_cast<btScalar>(solid.radius_m));
     } else {
       shape = std::make_unique<btCylinderShapeZ>(
           internal::toBt(Eigen::Vector3d(solid.radius_m, solid.radius_m, 0.5 * solid.length_m)));

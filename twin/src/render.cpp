@@ -280,6 +280,12 @@ Eigen::Vector3d worldPrimitiveColor(const WorldPrimitive& primitive) {
   if (std::holds_alternative<modeling::PlanePrimitive>(primitive.primitive.shape)) {
     return accepted ? Eigen::Vector3d(0.30, 0.52, 0.80) : Eigen::Vector3d(0.62, 0.76, 0.93);
   }
+  if (std::holds_alternative<modeling::SpherePrimitive>(primitive.primitive.shape)) {
+    return accepted ? Eigen::Vector3d(0.62, 0.32, 0.78) : Eigen::Vector3d(0.82, 0.64, 0.92);
+  }
+  if (std::holds_alternative<modeling::BoxPrimitive>(primitive.primitive.shape)) {
+    return accepted ? Eigen::Vector3d(0.25, 0.62, 0.35) : Eigen::Vector3d(0.58, 0.84, 0.62);
+  }
   return {0.6, 0.6, 0.6};
 }
 

@@ -73,6 +73,39 @@ Solid cylinderSolid(const modeling::Primitive& primitive, const modeling::Cylind
   return solid;
 }
 
+Solid sphereSolid(const modeling::Primitive& primitive, const modeling::SpherePrimitive& sphere,
+                  const SolidParams& params) {
+  const std::string& id = primitive.id;
+  ARTISAN_THROW_UNLESS(sphere.center_F.allFinite(), "sphere ", id, " has a non-finite centre");
+  ARTISAN_THROW_UNLESS(std::isfinite(sphere.radius_m) && sphere.radius_m > 0.0, "sphere ", id,
+                       " radius must be > 0, got ", sphere.radius_m);
+  const double sigma_m = std::isfinite(primitive.sigma_radius_m) ? primitive.sigma_radius_m : 0.0;
+  Solid solid;
+  solid.kind = Solid::Kind::kSphere;
+  solid.id = id;
+  solid.radius_m = sphere.radius_m + params.inflation_m + params.radius_sigma_factor * sigma_m;
+  solid.X_WG.translation() = sphere.center_F;
+  return solid;
+}
+
+Solid boxSolid(const std::string& id, const modeling::BoxPrimitive& box,
+               const SolidParams& params) {
+  const Eigen::Matrix3d& R = box.X_FB.linear();
+  ARTISAN_THROW_UNLESS(box.X_FB.translation().allFinite() && R.allFinite(), "box ", id,
+                       " has a non-finite pose");
+  ARTISAN_THROW_UNLESS(
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0,
+      "box ", id, " orientation is not a rotation");
+  ARTISAN_THROW_UNLESS(box.size_m.allFinite() && box.size_m.minCoeff() > 0.0, "box ", id,
+                       " size must be > 0, got (", box.size_m.transpose(), ")");
+  Solid solid;
+  solid.kind = Solid::Kind::kBox;
+  solid.id = id;
+  solid.X_WG = box.X_FB;
+  solid.box_size_m = box.size_m + Eigen::Vector3d::Constant(2.0 * params.inflation_m);
+  return solid;
+}
+
 }  // namespace
 
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params) {
@@ -92,6 +125,10 @@ std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& param
       solids.push_back(planeSolid(wp.primitive.id, *plane, params));
     } else if (const auto* cyl = std::get_if<modeling::CylinderPrimitive>(&wp.primitive.shape)) {
       solids.push_back(cylinderSolid(wp.primitive, *cyl, params));
+    } else if (const auto* sphere = std::get_if<modeling::SpherePrimitive>(&wp.primitive.shape)) {
+      solids.push_back(sphereSolid(wp.primitive, *sphere, params));
+    } else if (const auto* box = std::get_if<modeling::BoxPrimitive>(&wp.primitive.shape)) {
+      solids.push_back(boxSolid(wp.primitive.id, *box, params));
     }
   }
   return solids;

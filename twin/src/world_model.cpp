@@ -14,10 +14,12 @@
 namespace artisan::twin {
 namespace {
 
+using modeling::BoxPrimitive;
 using modeling::CylinderPrimitive;
 using modeling::PlanePrimitive;
 using modeling::Primitive;
 using modeling::QuadricPrimitive;
+using modeling::SpherePrimitive;
 using nlohmann::json;
 
 constexpr const char* kFormat = "artisan-world";
@@ -58,6 +60,18 @@ json toJson(const WorldPrimitive& wp) {
     json boundary = json::array();
     for (const auto& q : plane->boundary_F) boundary.push_back(vec3(q));
     j["boundary"] = boundary;
+  } else if (const auto* sphere = std::get_if<SpherePrimitive>(&p.shape)) {
+    j["type"] = "sphere";
+    j["center"] = vec3(sphere->center_F);
+    j["radius"] = sphere->radius_m;
+  } else if (const auto* box = std::get_if<BoxPrimitive>(&p.shape)) {
+    j["type"] = "box";
+    j["center"] = vec3(box->X_FB.translation());
+    const Eigen::Quaterniond q(box->X_FB.linear());
+    j["orientation"] = json::array({q.w(), q.x(), q.y(), q.z()});
+    j["size"] = vec3(box->size_m);
+    j["faces"] = box->face_ids;
+    j["face_regions"] = box->face_regions;
   } else {
     const auto& quadric = std::get<QuadricPrimitive>(p.shape);
     j["type"] = "quadric";
@@ -183,6 +197,71 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
       quadric.coefficients[i] = r.number(c[i], where + ".coefficients");
     }
     p.shape = quadric;
+  } else if (kind == "sphere") {
+    r.onlyKeys(j,
+               {"id", "type", "center", "radius", "fit_rms", "points", "status", "sigma", "source"},
+               where);
+    SpherePrimitive sphere;
+    sphere.center_F = r.vector3(r.field(j, "center", where), where + ".center");
+    sphere.radius_m = r.number(r.field(j, "radius", where), where + ".radius");
+    if (sphere.radius_m <= 0) {
+      r.fail(where + ".radius", "radius must be > 0, got " + brief(j["radius"]));
+    }
+    p.shape = sphere;
+  } else if (kind == "box") {
+    r.onlyKeys(j,
+               {"id", "type", "center", "orientation", "size", "faces", "face_regions", "fit_rms",
+                "points", "status", "sigma", "source"},
+               where);
+    BoxPrimitive box;
+    const Eigen::Vector3d center = r.vector3(r.field(j, "center", where), where + ".center");
+    const json& o = r.field(j, "orientation", where);
+    if (!o.is_array() || o.size() != 4) {
+      r.fail(where + ".orientation", "expected a quaternion [w, x, y, z], got " + brief(o));
+    }
+    Eigen::Quaterniond q;
+    q.w() = r.number(o[0], where + ".orientation[0]");
+    q.x() = r.number(o[1], where + ".orientation[1]");
+    q.y() = r.number(o[2], where + ".orientation[2]");
+    q.z() = r.number(o[3], where + ".orientation[3]");
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << "expected a unit quaternion, got norm " << q.norm();
+      r.fail(where + ".orientation", msg.str());
+    }
+    box.X_FB.linear() = q.normalized().toRotationMatrix();
+    box.X_FB.translation() = center;
+    box.size_m = r.vector3(r.field(j, "size", where), where + ".size");
+    for (int a = 0; a < 3; ++a) {
+      if (box.size_m[a] <= 0) {
+        r.fail(where + ".size[" + std::to_string(a) + "]",
+               "box size must be > 0, got " + brief(j["size"][a]));
+      }
+    }
+    if (auto it = j.find("faces"); it != j.end()) {
+      if (!it->is_array()) r.fail(where + ".faces", "expected an array of primitive ids");
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        if (!(*it)[i].is_string()) {
+          r.fail(where + ".faces[" + std::to_string(i) + "]",
+                 "expected a primitive id, got " + brief((*it)[i]));
+        }
+        box.face_ids.push_back((*it)[i].get<std::string>());
+      }
+    }
+    if (auto it = j.find("face_regions"); it != j.end()) {
+      if (!it->is_array()) r.fail(where + ".face_regions", "expected an array of region labels");
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        const json& v = (*it)[i];
+        const std::string at = where + ".face_regions[" + std::to_string(i) + "]";
+        if (!v.is_number_integer()) r.fail(at, "expected a region label, got " + brief(v));
+        const auto value = v.get<std::int64_t>();
+        if (value < -1 || value > std::numeric_limits<int>::max()) {
+          r.fail(at, "region label out of range: " + brief(v));
+        }
+        box.face_regions.push_back(static_cast<int>(value));
+      }
+    }
+    p.shape = box;
   } else {
     r.fail(where + ".type", "unknown primitive type '" + kind + "'");
   }

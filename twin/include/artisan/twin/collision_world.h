@@ -50,14 +50,16 @@ struct CollisionWorldParams {
   double plane_thickness_m = 0.05;
 };
 
-enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint };
+/// kPlaneBox: a box, the slab of a plane or a box primitive; kSphere: a sphere primitive.
+enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere };
 
 /// One obstacle as built (after inflation), for reports and renders.
 struct ObstacleInfo {
   std::string id;  ///< the primitive id
   ObstacleKind kind = ObstacleKind::kCylinder;
   Eigen::Matrix4d X_WO = Eigen::Matrix4d::Identity();  ///< obstacle frame: centre, axis z_O
-  /// Box: full sizes along x_O, y_O, z_O. Cylinder: (radius, radius, length).
+  /// Box: full sizes along x_O, y_O, z_O. Cylinder: (radius, radius, length). Sphere and scan
+  /// point: (radius, radius, radius).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 

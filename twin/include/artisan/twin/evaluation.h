@@ -8,7 +8,8 @@
 /// their axes are within `max_axis_angle_rad` and the reconstructed axis, at the middle of its
 /// extent, lies within max(`max_axis_offset_m`, `max_axis_offset_radius_fraction` * r_true) of
 /// the true axis line, and the middle lies within the true cylinder's length (plus that same
-/// tolerance). Reconstructed cylinders that match nothing are false cylinders.
+/// tolerance). Reconstructed cylinders that match nothing are false cylinders. Spheres and boxes
+/// are matched by centre distance to true spheres and boxes (EvaluationParams).
 
 #include <string>
 #include <vector>
@@ -25,6 +26,30 @@ struct EvaluationParams {
   /// A true cylinder counts as visible when at least this many pixels of the label image hit
   /// it (only used when pixel counts are given).
   int min_visible_pixels = 30;
+  /// A reconstructed sphere or box matches a true one (scenes::Sphere, scenes::Box) of the
+  /// same kind when their centres are within max(max_center_offset_m,
+  /// max_center_offset_size_fraction * r_true or the true box's smallest half size). Greedy,
+  /// nearest first; what matches nothing is a false sphere or box.
+  double max_center_offset_m = 0.1;              ///< > 0
+  double max_center_offset_size_fraction = 0.5;  ///< >= 0
+};
+
+/// One true sphere (kind "sphere") or box ("box") and what matched it.
+struct ShapeMatch {
+  int truth_object = -1;
+  std::string truth_name;
+  scenes::Role role = scenes::Role::kOther;
+  /// Sphere: (r, r, r) true radius. Box: the true full edge lengths along its x_O, y_O, z_O.
+  Eigen::Vector3d true_size_m = Eigen::Vector3d::Zero();
+  int visible_pixels = -1;
+  bool visible = true;
+  int primitive = -1;  ///< index into world.primitives, -1 when not found
+  std::string primitive_id;
+  double center_offset_m = 0.0;  ///< distance between the centres
+  /// Recovered - true. Sphere: radius (all three the same). Box: along each true axis, the
+  /// recovered edge most parallel to it minus the true edge.
+  Eigen::Vector3d size_error_m = Eigen::Vector3d::Zero();
+  double max_abs_size_error_m = 0.0;
 };
 
 struct CylinderMatch {
@@ -47,11 +72,18 @@ struct EvaluationReport {
   std::vector<CylinderMatch> cylinders;  ///< one per true cylinder
   std::vector<int> false_cylinders;      ///< indices into world.primitives
   int true_cylinders_visible = 0;
-  int true_cylinders_found = 0;  ///< among the visible ones
+  int true_cylinders_found = 0;     ///< among the visible ones
+  std::vector<ShapeMatch> spheres;  ///< one per true sphere
+  std::vector<ShapeMatch> boxes;    ///< one per true box
+  std::vector<int> false_spheres;   ///< indices into world.primitives
+  std::vector<int> false_boxes;
+  int true_spheres_visible = 0, true_spheres_found = 0;
+  int true_boxes_visible = 0, true_boxes_found = 0;
 };
 
 /// `visible_pixels_per_object`, when non-empty, has one count per scene object (how many
 /// pixels of the scan's label image hit it) and decides which true cylinders are visible.
+/// The report also scores spheres and boxes (ShapeMatch, same visibility rule).
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
                                    const std::vector<int>& visible_pixels_per_object = {},
                                    const EvaluationParams& params = {});

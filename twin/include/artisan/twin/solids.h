@@ -3,7 +3,7 @@
 /// Solid shapes for the world model's primitives: the one conversion that collision worlds,
 /// physics worlds, exporters and renders all share, so they all describe the same obstacles.
 /// A plane becomes a slab over the minimum-area rectangle enclosing its outline; a cylinder
-/// becomes a capped cylinder over its extent.
+/// becomes a capped cylinder over its extent; a sphere a sphere; a box the box itself.
 
 #include <Eigen/Geometry>
 #include <string>
@@ -28,22 +28,23 @@ struct SolidParams {
   bool include_rejected = false;
 };
 
-/// A box or capped cylinder in frame W. Geometry frame G: box centred at G with edges along G's
-/// axes; cylinder centred at G with its axis along z_G.
+/// A box, capped cylinder or sphere in frame W. Geometry frame G: box centred at G with edges
+/// along G's axes; cylinder centred at G with its axis along z_G; sphere centred at G.
 struct Solid {
-  enum class Kind { kBox, kCylinder };
+  enum class Kind { kBox, kCylinder, kSphere };
   Kind kind = Kind::kBox;
   std::string id;  ///< the primitive's id
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< full edge lengths (kBox)
-  double radius_m = 0.0;                                 ///< kCylinder
+  double radius_m = 0.0;                                 ///< kCylinder, kSphere
   double length_m = 0.0;                                 ///< kCylinder
 };
 
 /// The solids of a world model, in primitive order. Quadric patches have no solid form and are
 /// skipped. Throws artisan::Error naming the primitive for geometry no solid can be made of:
 /// non-finite values, a non-unit axis or normal, a cylinder with radius <= 0 or an empty
-/// extent, a plane with fewer than 3 boundary points or a collinear boundary.
+/// extent, a plane with fewer than 3 boundary points or a collinear boundary, a sphere with
+/// radius <= 0, a box with a size <= 0 or a non-rotation orientation.
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params = {});
 
 }  // namespace artisan::twin
