@@ -85,6 +85,62 @@ TEST(FitSphere, AlongRayFitRecoversRadiusAndCentre) {
   EXPECT_GT(fit.sigma_radius_m, 0.0);
 }
 
+// The along-ray fit over a population (issue 6 asks the covariance to be checked, as the
+// cylinder's is in uncertainty_test.cpp): 200 random spheres, r 10-40 cm, 4-8 m away, the
+// paper's noise averaged over 16 frames (1.5 cm), as many points as a 256 x 256, 60 deg
+// scanner puts on them. Mean signed radius error within 1 mm of zero; the true radius inside
+// the nominal 95% interval 95% of the time (+-3 binomial sd over 200 trials: 90.4-99.6%).
+TEST(FitSphere, UnbiasedRadiusAndHonestIntervalsOver200RandomSpheres) {
+  constexpr int kTrials = 200;
+  constexpr double kSigma = 0.015;
+  constexpr double kPitch = (60.0 * kDeg) / 256.0;
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  int fits = 0;
+  int failed = 0;
+  int covered = 0;
+  double sum = 0;
+  double sum_sq = 0;
+  double centre_sum = 0;
+  for (int k = 0; k < kTrials; ++k) {
+    const double r = 0.10 + 0.30 * uni(rng);
+    const double d = 4.0 + 4.0 * uni(rng);
+    const double az = (uni(rng) - 0.5) * 0.6;
+    const double el = (uni(rng) - 0.5) * 0.6;
+    const Eigen::Vector3d c =
+        d * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    const double across_px = r / (d * kPitch);
+    const int n = std::max(30, static_cast<int>(std::numbers::pi * across_px * across_px));
+    const auto pts = capPoints(c, r, kSigma, static_cast<unsigned>(1000 + k), n);
+    // Started off the truth as extraction's quadric would leave it.
+    const SpherePrimitive start{c + Eigen::Vector3d(0.03, -0.02, 0.02), 0.9 * r};
+    const SphereFitResult fit = fitSphere(pts, Eigen::Vector3d::Zero(), kSigma, start, {});
+    if (!fit.ok) {
+      ++failed;
+      continue;
+    }
+    ++fits;
+    const double err = fit.sphere.radius_m - r;
+    sum += err;
+    sum_sq += err * err;
+    if (std::abs(err) <= 1.959964 * fit.sigma_radius_m) ++covered;
+    centre_sum += (fit.sphere.center_F - c).norm();
+  }
+  ASSERT_GT(fits, 0);
+  const double mean = sum / fits;
+  const double sd = std::sqrt(std::max(0.0, (sum_sq - fits * mean * mean) / (fits - 1)));
+  const double coverage = static_cast<double>(covered) / fits;
+  std::printf(
+      "fitSphere: %d fits (%d failed), mean signed radius error %+.2f mm (standard "
+      "error %.2f mm, sd %.2f mm), 95%% coverage %.1f%%, mean centre error %.1f mm\n",
+      fits, failed, 1e3 * mean, 1e3 * sd / std::sqrt(fits), 1e3 * sd, 100 * coverage,
+      1e3 * centre_sum / fits);
+  ASSERT_LT(3.0 * sd / std::sqrt(fits), 1e-3) << "too few trials to test a 1 mm bias";
+  EXPECT_GE(fits, kTrials * 95 / 100);
+  EXPECT_NEAR(mean, 0.0, 1e-3);
+  EXPECT_NEAR(coverage, 0.95, 3.0 * 0.0154);
+}
+
 TEST(FitSphere, BadInputIsAResultOrAClearError) {
   const auto pts = capPoints(Eigen::Vector3d(5, 0, 0), 0.25, 0.005, 3);
   EXPECT_THROW(fitSphere(pts, Eigen::Vector3d::Zero(), 0.0, {Eigen::Vector3d(5, 0, 0), 0.25}, {}),
