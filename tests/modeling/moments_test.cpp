@@ -77,7 +77,14 @@ TEST(SmallestEigenvalue, UpperTriangleFormMatchesEigenSolverOnScatterMatrices) {
     // at a double root.
     const double tolerance = (trial % 7 == 0 ? 1e-7 : 1e-12) * a.norm();
     EXPECT_NEAR(fast, expected, tolerance) << "trial " << trial;
-    EXPECT_NEAR(fast, smallestEigenvalueSymmetric3(a), tolerance) << "trial " << trial;
+    // Against the acos/cos closed form the planar merge used before: where that form is itself
+    // within the tolerance of the eigen solver, the two agree within twice it (both are that
+    // close to the truth). Where it is not (clang's floating-point contraction at trial 819, a
+    // double and indefinite root: -1.6e-9 for 0.0363), the solver above decides.
+    const double old_form = smallestEigenvalueSymmetric3(a);
+    if (std::abs(old_form - expected) <= tolerance) {
+      EXPECT_NEAR(fast, old_form, 2.0 * tolerance) << "trial " << trial;
+    }
   }
 }
 
