@@ -40,7 +40,10 @@ double smallestEigenvalueSymmetric3(double a00, double a01, double a02, double a
   const double c2 = a00 + a11 + a22;
   const double c1 = m00 + (a00 * a22 - a02 * a02) + (a00 * a11 - a01 * a01);
   const double c0 = a00 * m00 - a01 * (a01 * a22 - a12 * a02) + a02 * (a01 * a12 - a11 * a02);
-  if (c2 > 0.0 && c1 > 0.0 && c0 > 0.0) {
+  // The coefficients must stand clear of their rounding (about 1e-16 c2^2 and c2^3): for a
+  // matrix with a (near) double root at 0, c1 and c0 are rounding noise, their signs say
+  // nothing and c0 / c1 below is any number (clang's build met 0.036 for a true 0).
+  if (c2 > 0.0 && c1 > 1e-12 * c2 * c2 && c0 > 1e-12 * c2 * c2 * c2) {
     // All roots positive (no sign change in det(-x I - A)): left of the smallest root the
     // polynomial is negative, increasing and concave, so Newton from 0 never overshoots.
     double x = c0 / c1;  // the first step from 0
