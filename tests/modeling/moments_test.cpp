@@ -79,8 +79,8 @@ TEST(SmallestEigenvalue, UpperTriangleFormMatchesEigenSolverOnScatterMatrices) {
     EXPECT_NEAR(fast, expected, tolerance) << "trial " << trial;
     // Against the acos/cos closed form the planar merge used before: where that form is itself
     // within the tolerance of the eigen solver, the two agree within twice it (both are that
-    // close to the truth). Where it is not (clang's floating-point contraction at trial 819, a
-    // double and indefinite root: -1.6e-9 for 0.0363), the solver above decides.
+    // close to the truth); elsewhere the solver above decides. (Trial 819, a double root at 0,
+    // caught the fast form returning 0.036 in clang's build: moments.cpp now falls back there.)
     const double old_form = smallestEigenvalueSymmetric3(a);
     if (std::abs(old_form - expected) <= tolerance) {
       EXPECT_NEAR(fast, old_form, 2.0 * tolerance) << "trial " << trial;
