@@ -301,23 +301,14 @@ QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
     out.reason = "too few points for a quadric";
     return out;
   }
-  MomentFrame frame;
-  for (const auto& p : points) frame.origin_F += p;
-  frame.origin_F /= static_cast<double>(n);
-  double ss = 0;
-  for (const auto& p : points) ss += (p - frame.origin_F).squaredNorm();
-  frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(n)), 1e-9);
-  QuadricMoments qm;
-  for (const auto& p : points) qm.add(frame.toLocal(p));
-  const QuadricFit quadric = qm.fit(frame, params.normalization);
+  const QuadricFit quadric = fitQuadric(points, params.normalization);
   if (!quadric.ok) {
     out.reason = "quadric fit failed";
     return out;
   }
   const auto& q = quadric.coefficients_F;
-  Eigen::Matrix3d a;
-  a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
-  const Eigen::Vector3d b(q(6), q(7), q(8));
+  const Eigen::Matrix3d a = quadricMatrix(q);
+  const Eigen::Vector3d b = quadricLinear(q);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
   int order[3] = {0, 1, 2};
   std::sort(order, order + 3, [&](int i, int j) {
@@ -676,14 +667,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       continue;
     }
     if (pts.size() < params.min_plane_points) continue;
-    MomentFrame frame;
-    frame.origin_F = mean;
-    double ss = 0;
-    for (const auto& p : pts) ss += (p - mean).squaredNorm();
-    frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(pts.size())), 1e-9);
-    QuadricMoments qm;
-    for (const auto& p : pts) qm.add(frame.toLocal(p));
-    const QuadricFit qf = qm.fit(frame, params.normalization);
+    const QuadricFit qf = fitQuadric(pts, params.normalization);
     if (!qf.ok) continue;
     QuadricPrimitive shape;
     shape.coefficients = qf.coefficients_F;

@@ -204,9 +204,8 @@ QuadricFit QuadricMoments::fit(const MomentFrame& frame, QuadricNormalization no
                                                              : f.lambda * s * s * s * s;
   // Local quadric x_l'A x_l + b'x_l + c with x_l = (x - o)/s, back to F.
   const Vector10d& q = f.q;
-  Eigen::Matrix3d a;
-  a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
-  const Eigen::Vector3d b(q(6), q(7), q(8));
+  const Eigen::Matrix3d a = quadricMatrix(q);
+  const Eigen::Vector3d b = quadricLinear(q);
   const Eigen::Vector3d& o = frame.origin_F;
   const Eigen::Matrix3d a_f = a / (s * s);
   const Eigen::Vector3d b_f = -2.0 * a_f * o + b / s;
@@ -237,5 +236,28 @@ double evaluateQuadric(const Vector10d& q, const Eigen::Vector3d& p, Eigen::Vect
   return q(0) * x * x + q(1) * y * y + q(2) * z * z + q(3) * x * y + q(4) * x * z + q(5) * y * z +
          q(6) * x + q(7) * y + q(8) * z + q(9);
 }
+
+QuadricFit fitQuadric(const std::vector<Eigen::Vector3d>& points_F,
+                      QuadricNormalization normalization) {
+  const std::size_t n = points_F.size();
+  if (n < 9) return {};
+  MomentFrame frame;
+  for (const auto& p : points_F) frame.origin_F += p;
+  frame.origin_F /= static_cast<double>(n);
+  double ss = 0;
+  for (const auto& p : points_F) ss += (p - frame.origin_F).squaredNorm();
+  frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(n)), 1e-9);
+  QuadricMoments qm;
+  for (const auto& p : points_F) qm.add(frame.toLocal(p));
+  return qm.fit(frame, normalization);
+}
+
+Eigen::Matrix3d quadricMatrix(const Eigen::Matrix<double, 10, 1>& q) {
+  Eigen::Matrix3d a;
+  a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
+  return a;
+}
+
+Eigen::Vector3d quadricLinear(const Eigen::Matrix<double, 10, 1>& q) { return {q(6), q(7), q(8)}; }
 
 }  // namespace artisan::modeling

@@ -97,23 +97,14 @@ QuadricSphere quadricSphere(const std::vector<Eigen::Vector3d>& points,
     out.reason = "too few points for a quadric";
     return out;
   }
-  MomentFrame frame;
-  for (const auto& p : points) frame.origin_F += p;
-  frame.origin_F /= static_cast<double>(n);
-  double ss = 0;
-  for (const auto& p : points) ss += (p - frame.origin_F).squaredNorm();
-  frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(n)), 1e-9);
-  QuadricMoments qm;
-  for (const auto& p : points) qm.add(frame.toLocal(p));
-  const QuadricFit fit = qm.fit(frame, QuadricNormalization::kTaubin);
+  const QuadricFit fit = fitQuadric(points, QuadricNormalization::kTaubin);
   if (!fit.ok) {
     out.reason = "quadric fit failed";
     return out;
   }
   const auto& q = fit.coefficients_F;
-  Eigen::Matrix3d a;
-  a << q(0), q(3) / 2, q(4) / 2, q(3) / 2, q(1), q(5) / 2, q(4) / 2, q(5) / 2, q(2);
-  const Eigen::Vector3d b(q(6), q(7), q(8));
+  const Eigen::Matrix3d a = quadricMatrix(q);
+  const Eigen::Vector3d b = quadricLinear(q);
   const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues();
   const double lmax = lambda.cwiseAbs().maxCoeff();
   if (!(lmax > 0) || !std::isfinite(lmax)) {

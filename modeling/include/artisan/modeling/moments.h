@@ -8,6 +8,7 @@
 /// every region of one segmentation shares, so degree-4 sums stay well conditioned.
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace artisan::modeling {
 
@@ -111,6 +112,16 @@ struct QuadricMoments {
   /// Error only, in F units (m^2 for kTaubin) without the conversion: for link weights.
   [[nodiscard]] double fitError(const MomentFrame& frame, QuadricNormalization normalization) const;
 };
+
+/// A general quadric fitted to `points_F` in a frame centred on their centroid and scaled by
+/// their RMS spread (for conditioning); coefficients in F. ok = false with fewer than 9 points.
+QuadricFit fitQuadric(const std::vector<Eigen::Vector3d>& points_F,
+                      QuadricNormalization normalization);
+
+/// Q(x) = x' A x + b' x + c: the symmetric 3x3 part A and the linear part b of coefficients q
+/// ([x^2 y^2 z^2 xy xz yz x y z 1]).
+Eigen::Matrix3d quadricMatrix(const Eigen::Matrix<double, 10, 1>& q);
+Eigen::Vector3d quadricLinear(const Eigen::Matrix<double, 10, 1>& q);
 
 /// Evaluates Q at p and its gradient.
 double evaluateQuadric(const Eigen::Matrix<double, 10, 1>& q, const Eigen::Vector3d& p,
