@@ -7,11 +7,13 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
 
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
+#include "artisan/modeling/mesh.h"
 
 namespace artisan::modeling {
 
@@ -484,6 +486,113 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
   return out;
 }
 
+namespace {
+
+/// The plane `pl` (its points `plane_pts`) is a flat face that the cylinder `c` rounds into:
+/// parallel to the axis, tangent with the axis behind it, extending beyond the cylinder.
+/// `tol_m` is the tangency tolerance, `on_m` the distance within which a point lies on the
+/// cylinder's surface.
+bool isFilletFace(const CylinderPrimitive& c, const PlanePrimitive& pl,
+                  const std::vector<Eigen::Vector3d>& plane_pts, double tol_m, double on_m,
+                  double max_angle_rad) {
+  if (std::abs(pl.normal_F.dot(c.axis_direction_F)) > std::sin(max_angle_rad)) return false;
+  const double axis_distance_m = pl.normal_F.dot(c.axis_point_F) - pl.offset_m;
+  if (std::abs(axis_distance_m + c.radius_m) > tol_m) return false;
+  std::size_t on = 0;
+  for (const Eigen::Vector3d& p : plane_pts) {
+    const Eigen::Vector3d q = p - c.axis_point_F;
+    const double rho = (q - q.dot(c.axis_direction_F) * c.axis_direction_F).norm();
+    on += std::abs(rho - c.radius_m) <= on_m;
+  }
+  return 2 * on < plane_pts.size();
+}
+
+/// Moves the cylinders that are rounded edges of flat faces (ExtractionParams::reject_fillets)
+/// from `out.primitives` to `out.rejected`.
+void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
+                   const std::vector<std::vector<Eigen::Vector3d>>& points,
+                   const std::vector<double>& region_noise_m, const ExtractionParams& params,
+                   Extraction& out) {
+  std::unordered_map<int, std::size_t> plane_of;  // region -> index in out.primitives
+  std::unordered_map<int, std::size_t> cylinder_of;
+  for (std::size_t j = 0; j < out.primitives.size(); ++j) {
+    const Primitive& p = out.primitives[j];
+    if (std::holds_alternative<PlanePrimitive>(p.shape)) plane_of[p.region] = j;
+    if (std::holds_alternative<CylinderPrimitive>(p.shape)) cylinder_of[p.region] = j;
+  }
+  if (cylinder_of.empty() || plane_of.empty()) return;
+  // Mesh links from each cylinder's region to each neighbouring region, and the sum of the
+  // radial directions (about the cylinder's axis) of the cylinder's pixels on those links:
+  // where around the arc the two regions meet.
+  struct Boundary {
+    std::size_t links = 0;
+    Eigen::Vector3d radial_sum_F = Eigen::Vector3d::Zero();
+  };
+  std::unordered_map<int, std::unordered_map<int, Boundary>> boundaries;
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int a = labels[i];
+    const auto cyl = a < 0 ? cylinder_of.end() : cylinder_of.find(a);
+    if (cyl == cylinder_of.end()) continue;
+    const auto& c = std::get<CylinderPrimitive>(out.primitives[cyl->second].shape);
+    const Eigen::Vector3d q = mesh.p_FP[i] - c.axis_point_F;
+    const Eigen::Vector3d radial =
+        (q - q.dot(c.axis_direction_F) * c.axis_direction_F).normalized();
+    const int row = static_cast<int>(i / static_cast<std::size_t>(mesh.width));
+    const int col = static_cast<int>(i % static_cast<std::size_t>(mesh.width));
+    for (int k = 0; k < 8; ++k) {
+      if (!mesh.linked(i, k)) continue;
+      const int b = labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
+      if (b < 0 || b == a) continue;
+      Boundary& boundary = boundaries[a][b];
+      ++boundary.links;
+      if (radial.allFinite()) boundary.radial_sum_F += radial;
+    }
+  }
+  std::vector<bool> drop(out.primitives.size(), false);
+  for (const auto& [region, j] : cylinder_of) {
+    const Primitive& cp = out.primitives[j];
+    const auto& c = std::get<CylinderPrimitive>(cp.shape);
+    const double noise_m = region_noise_m[static_cast<std::size_t>(region)];
+    const double tol_m = std::max(params.fillet_tolerance_radii * c.radius_m, 3.0 * noise_m);
+    for (const auto& [neighbour, boundary] : boundaries[region]) {
+      const auto it = plane_of.find(neighbour);
+      if (boundary.links < params.min_fillet_links || it == plane_of.end()) continue;
+      const Primitive& pp = out.primitives[it->second];
+      // A face rounds into the arc where it touches it: the regions meet at the tangent line
+      // (the plane's normal direction about the axis), not elsewhere around the arc (a branch
+      // pipe whose flat-looking front meets the top of the pipe it rises from).
+      const Eigen::Vector3d& n_F = std::get<PlanePrimitive>(pp.shape).normal_F;
+      if (boundary.radial_sum_F.normalized().dot(n_F) <
+          std::cos(params.fillet_max_boundary_angle_rad))
+        continue;
+      if (!isFilletFace(c, std::get<PlanePrimitive>(pp.shape),
+                        points[static_cast<std::size_t>(neighbour)], tol_m, 3.0 * noise_m,
+                        params.fillet_max_angle_rad)) {
+        continue;
+      }
+      drop[j] = true;
+      out.rejected.push_back({region, "cylinder",
+                              "the rounded edge of a flat face, not a pipe: " + pp.id +
+                                  " is tangent to it (r " + format(c.radius_m) +
+                                  " m) with the axis behind the plane, and extends beyond it",
+                              cp.point_count});
+      break;
+    }
+  }
+  std::size_t w = 0;
+  int n_cylinders = 0;
+  for (std::size_t j = 0; j < out.primitives.size(); ++j) {
+    if (drop[j]) continue;
+    if (std::holds_alternative<CylinderPrimitive>(out.primitives[j].shape))
+      out.primitives[j].id = "cyl-" + std::to_string(++n_cylinders);  // ids stay 1..n
+    if (w != j) out.primitives[w] = std::move(out.primitives[j]);
+    ++w;
+  }
+  out.primitives.resize(w);
+}
+
+}  // namespace
+
 Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& quadrics,
                              const ExtractionParams& params, const RangeImage* unsmoothed,
                              double unsmoothed_sigma_m) {
@@ -500,6 +609,16 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   ARTISAN_THROW_UNLESS(params.min_cylinder_gain > 0 && params.max_corner_gain > 0,
                        "extraction: min_cylinder_gain and max_corner_gain must be > 0, got ",
                        params.min_cylinder_gain, ", ", params.max_corner_gain);
+  ARTISAN_THROW_UNLESS(params.fillet_max_angle_rad > 0 &&
+                           params.fillet_max_angle_rad < std::numbers::pi / 2 &&
+                           params.fillet_tolerance_radii > 0 && params.min_fillet_links >= 1 &&
+                           params.fillet_max_boundary_angle_rad > 0 &&
+                           params.fillet_max_boundary_angle_rad < std::numbers::pi,
+                       "extraction: need 0 < fillet_max_angle_rad < pi/2, fillet_tolerance_radii "
+                       "> 0, min_fillet_links >= 1 and 0 < fillet_max_boundary_angle_rad < pi, "
+                       "got ",
+                       params.fillet_max_angle_rad, ", ", params.fillet_tolerance_radii, ", ",
+                       params.min_fillet_links, ", ", params.fillet_max_boundary_angle_rad);
   Extraction out;
   std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());
@@ -514,6 +633,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     normals[label].push_back(mesh.normal_F[i]);
     if (use_raw && unsmoothed->valid(i)) raw_points[label].push_back(unsmoothed->point_F(i));
   }
+  std::vector<double> region_noise_m(quadrics.regions.size(), sigma_m);
   int n_planes = 0;
   int n_cylinders = 0;
   int n_quadrics = 0;
@@ -530,6 +650,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     const double region_sigma_m = scale * sigma_m;
     const double region_vertex_sigma_m = scale * mesh.vertex_sigma_m;
     const double region_raw_sigma_m = scale * unsmoothed_sigma_m;
+    region_noise_m[k] = use_raw ? region_raw_sigma_m : region_vertex_sigma_m;
     PlaneMoments pm;
     const Eigen::Vector3d first = pts.front();
     for (const auto& p : pts) pm.add(p - first);
@@ -679,6 +800,8 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     prim.region = label;
     out.primitives.push_back(std::move(prim));
   }
+  if (params.reject_fillets)
+    rejectFillets(mesh, quadrics.labels, points, region_noise_m, params, out);
   return out;
 }
 

@@ -76,11 +76,12 @@ TEST(RealScans, DISABLED_TableAndMug) {
             kMugAxisTolRad);
 }
 
-// TARGET NOT MET (issue 5): 1 cylinder (r 4.0 cm) on the committed chain (must be 0). It was
-// 37 while the noise came from window fits alone (0.8 mm: the Kinect's disparity steps are
-// flat over any 9x9 window); the frames' own spread now floors it (3.0 mm), leaving 584 planar
-// regions instead of 3116. Enable when it passes.
-TEST(RealScans, DISABLED_KinectFloorSequenceHasNoCylinder) {
+// Three real Kinect frames of a static floor scene with a laptop and a carton: no cylinder.
+// It gave 37 while the noise came from window fits alone (0.8 mm: the Kinect's disparity steps
+// are flat over any 9x9 window); the frames' own spread now floors it (3.0 mm). The last false
+// one (r 4.0 cm) was the carton's rounded top edge: the fillet test of extractPrimitives
+// rejects a cylinder tangent to a flat face with its axis behind that face.
+TEST(RealScans, KinectFloorSequenceHasNoCylinder) {
   const auto dir = kRealScans / "pcl-kinect-floor-sequence";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << dir << " absent";
   std::vector<OrganizedScan> frames;

@@ -152,6 +152,33 @@ TEST(Reconstruct, NarrowBoxEdgeIsNotAPipe) {
               cylinders(reconstruct(frames, no_corner_test)).size());
 }
 
+// The fillet test (ExtractionParams::reject_fillets) rejects a cylinder that a flat face
+// touches tangentially with the cylinder's axis behind the face: the rounded edge of a box or
+// a carton. Its case is the Kinect floor sequence in real_scans_test.cpp (the carton's top
+// edge, r 4 cm, was the last false cylinder); synthetic rounded edges at 0.3-2 cm noise did not
+// segment apart from their faces, so they give no cylinder to reject. Here the other side: a
+// pipe standing against a wall touches it tangentially too, and must stay. Two conditions keep
+// it, each enough here: its axis is in front of the wall, and the two regions meet at the
+// pipe's silhouettes (90 degrees around the arc from the wall's normal), not at a tangent line.
+TEST(Reconstruct, PipeAgainstAWallIsKeptByTheFilletTest) {
+  const double r = 0.10;
+  Scene pipe;
+  pipe.rectangles.push_back({Eigen::Vector3d(5.0 + r, 0, 0), Eigen::Vector3d::UnitY(),
+                             Eigen::Vector3d::UnitZ(), 1.0, 1.0});
+  pipe.cylinders.push_back({Eigen::Vector3d(5.0, 0, -1.0), Eigen::Vector3d::UnitZ(), r, 2.0});
+  const auto frames = testing::scanFrames(pipe, smallScanner(0.02), kPaperFrames, 22);
+  const ModelResult result = reconstruct(frames, {});
+  const auto cyl = cylinders(result);
+  ASSERT_EQ(cyl.size(), 1u) << "a pipe against a wall";
+  EXPECT_NEAR(cyl[0]->radius_m, r, 0.01);
+  bool wall = false;
+  for (const Primitive& p : result.primitives) {
+    if (const auto* pl = std::get_if<PlanePrimitive>(&p.shape))
+      wall |= std::abs(pl->normal_F.x()) > std::cos(2 * kDeg) && p.point_count > 1000;
+  }
+  EXPECT_TRUE(wall) << "the wall the pipe touches is a plane beside it";
+}
+
 TEST(Reconstruct, CylinderSeenFromOneSide) {
   Scene scene;
   scene.rectangles.push_back(

@@ -57,6 +57,21 @@ struct ExtractionParams {
   /// n (rms_arc^2 - rms_corner^2) / s^2, s = max(rms_corner, region noise), exceeds this.
   /// Range > 0. Default 30 (the same significance as min_cylinder_gain).
   double max_corner_gain = 30.0;
+  /// A cylinder is the rounded edge of a flat face (a carton's or a box's edge smoothed by the
+  /// sensor, a "fillet"), not a pipe, when a plane mesh-connected to its region along at least
+  /// `min_fillet_links` links is parallel to its axis (normal within fillet_max_angle_rad of
+  /// perpendicular to it), tangent to it with the axis behind the plane (signed distance of the
+  /// axis -radius, within max(fillet_tolerance_radii * radius, 3 region sigma)), and extends
+  /// beyond it (fewer than half of the plane's points lie on the cylinder's surface; a strip of
+  /// a large tank that segmented as a plane lies on it), and meets it at the tangent line (the
+  /// mean radial direction of the shared boundary within fillet_max_boundary_angle_rad of the
+  /// plane's normal). A pipe beside a wall or on a floor has its axis in front of that plane,
+  /// so it passes. Set `reject_fillets` false to keep them.
+  bool reject_fillets = true;
+  double fillet_max_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;           ///< (0, pi/2)
+  double fillet_tolerance_radii = 0.25;                                          ///< > 0
+  double fillet_max_boundary_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  ///< (0, pi)
+  std::size_t min_fillet_links = 3;                                              ///< >= 1
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
   double max_plane_rms_sigma = 2.0;
