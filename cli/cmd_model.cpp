@@ -178,6 +178,9 @@ void runModel(const ModelOptions& o) {
     j["primitives"] = written["primitives"];
     if (written.contains("joints")) j["joints"] = written["joints"];
     j["pipe_runs"] = modeling::pipeRuns(world.joints);
+    for (const auto& m : result.split_cylinder_merges) {
+      j["split_cylinder_merges"].push_back({{"id", m.kept_id}, {"pieces", m.absorbed_ids}});
+    }
     for (const auto& r : result.rejected) {
       j["rejected"].push_back({{"region", r.region},
                                {"kind", r.kind},
@@ -217,6 +220,12 @@ void runModel(const ModelOptions& o) {
   for (const modeling::PipeJoint& j : world.joints) {
     std::printf("  joint %s %s-%s at (%.3f, %.3f, %.3f) m\n", modeling::toString(j.kind).c_str(),
                 j.a.c_str(), j.b.c_str(), j.p_F.x(), j.p_F.y(), j.p_F.z());
+  }
+  for (const auto& m : result.split_cylinder_merges) {
+    std::string pieces;
+    for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
+    std::printf("%s: one object split into %zu pieces (extraction's %s), merged into one\n",
+                m.kept_id.c_str(), m.absorbed_ids.size(), pieces.c_str());
   }
   std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
               result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());

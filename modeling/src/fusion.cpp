@@ -9,21 +9,10 @@
 
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
+#include "union_find.h"
 
 namespace artisan::modeling {
 namespace {
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) {
-    std::iota(parent.begin(), parent.end(), 0);
-  }
-  int find(int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void join(int a, int b) { parent[find(a)] = find(b); }
-};
 
 struct Ref {
   int view;
@@ -31,35 +20,6 @@ struct Ref {
   const Primitive* primitive;
   const std::vector<RayPoint>* support;
 };
-
-double distanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
-                      const Eigen::Vector3d& dir) {
-  const Eigen::Vector3d d = p - point;
-  return (d - d.dot(dir) * dir).norm();
-}
-
-bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b, const FusionParams& p) {
-  const double cos_angle = std::abs(a.axis_direction_F.dot(b.axis_direction_F));
-  if (cos_angle < std::cos(p.max_axis_angle_rad)) return false;
-  if (std::abs(a.radius_m - b.radius_m) > p.max_radius_difference_m) return false;
-  const double gate = std::max(p.max_axis_distance_m, p.max_axis_distance_radius_fraction *
-                                                          std::max(a.radius_m, b.radius_m));
-  // Middles of the segments against the other's axis line.
-  const Eigen::Vector3d mid_a =
-      a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * a.axis_direction_F;
-  const Eigen::Vector3d mid_b =
-      b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * b.axis_direction_F;
-  if (distanceToLine(mid_a, b.axis_point_F, b.axis_direction_F) > gate) return false;
-  if (distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) > gate) return false;
-  // Axial overlap, both on a's axis.
-  const double b0 = (b.axis_point_F - a.axis_point_F).dot(a.axis_direction_F);
-  const double sign = a.axis_direction_F.dot(b.axis_direction_F) >= 0 ? 1.0 : -1.0;
-  const double lo_b = b0 + sign * std::min(sign * b.extent_min_m, sign * b.extent_max_m);
-  const double hi_b = b0 + sign * std::max(sign * b.extent_min_m, sign * b.extent_max_m);
-  const double gap =
-      std::max(std::min(lo_b, hi_b) - a.extent_max_m, a.extent_min_m - std::max(lo_b, hi_b));
-  return gap <= p.max_extent_gap_m;
-}
 
 /// Orthonormal in-plane basis of a plane with unit normal n.
 std::pair<Eigen::Vector3d, Eigen::Vector3d> planeBasis(const Eigen::Vector3d& n) {
@@ -173,20 +133,14 @@ ViewModel reconstructView(const std::vector<OrganizedScan>& frames,
 }
 
 FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& params) {
-  ARTISAN_THROW_UNLESS(params.max_axis_angle_rad > 0 && params.max_axis_angle_rad <= M_PI / 2,
-                       "max_axis_angle_rad must be in (0, pi/2], got ", params.max_axis_angle_rad);
+  validate(params.cylinders);
   ARTISAN_THROW_UNLESS(params.max_normal_angle_rad > 0 && params.max_normal_angle_rad <= M_PI / 2,
                        "max_normal_angle_rad must be in (0, pi/2], got ",
                        params.max_normal_angle_rad);
-  ARTISAN_THROW_UNLESS(params.max_axis_distance_m > 0, "max_axis_distance_m must be > 0, got ",
-                       params.max_axis_distance_m);
-  ARTISAN_THROW_UNLESS(params.max_radius_difference_m > 0,
-                       "max_radius_difference_m must be > 0, got ", params.max_radius_difference_m);
   ARTISAN_THROW_UNLESS(params.max_plane_offset_m > 0, "max_plane_offset_m must be > 0, got ",
                        params.max_plane_offset_m);
-  ARTISAN_THROW_UNLESS(params.max_extent_gap_m >= 0 && params.plane_overlap_margin_m >= 0 &&
-                           params.max_axis_distance_radius_fraction >= 0,
-                       "fusion gaps and margins must be >= 0");
+  ARTISAN_THROW_UNLESS(params.plane_overlap_margin_m >= 0,
+                       "plane_overlap_margin_m must be >= 0, got ", params.plane_overlap_margin_m);
   std::vector<Ref> refs;
   for (std::size_t v = 0; v < views.size(); ++v) {
     ARTISAN_THROW_UNLESS(views[v].support.size() == views[v].primitives.size(), "view ",
@@ -198,7 +152,7 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
     }
   }
   const int n = static_cast<int>(refs.size());
-  UnionFind uf(n);
+  detail::UnionFind uf(n);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const auto& si = refs[i].primitive->shape;
@@ -207,7 +161,7 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       const auto* cj = std::get_if<CylinderPrimitive>(&sj);
       const auto* pi = std::get_if<PlanePrimitive>(&si);
       const auto* pj = std::get_if<PlanePrimitive>(&sj);
-      if ((ci != nullptr && cj != nullptr && sameCylinder(*ci, *cj, params)) ||
+      if ((ci != nullptr && cj != nullptr && sameCylinder(*ci, *cj, params.cylinders)) ||
           (pi != nullptr && pj != nullptr && samePlane(*pi, *pj, params))) {
         uf.join(i, j);
       }

@@ -94,6 +94,10 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   throwIfCancelled("modeling (after primitive extraction)");
   out.primitives = std::move(extraction.primitives);
   findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);
+  if (params.merge_split_cylinders) {
+    out.split_cylinder_merges =
+        mergeSplitCylinders(out.primitives, quadric.labels, params.split_cylinders);
+  }
   if (params.support.enabled) {
     out.support_refinements =
         refineCylinderSupport(out.primitives, averaged, out.sigma_m, params.support);

@@ -8,10 +8,9 @@
 ///
 /// Association (union-find over all primitive pairs, also within one view, so a pipe split by
 /// an occluder is joined):
-/// - cylinders: axes within max_axis_angle_rad, each segment's middle within
-///   max(max_axis_distance_m, max_axis_distance_radius_fraction * radius) of the other's axis
-///   line, radii within max_radius_difference_m, and the axial segments overlapping or apart by
-///   at most max_extent_gap_m;
+/// - cylinders: sameCylinder of modeling/association.h (axes within an angle, each segment's
+///   middle near the other's axis line, radii close, the axial segments overlapping or a short
+///   gap apart);
 /// - planes: normals within max_normal_angle_rad (either orientation), offsets within
 ///   max_plane_offset_m, and outlines whose bounding rectangles in the plane overlap (grown by
 ///   plane_overlap_margin_m).
@@ -33,6 +32,7 @@
 #include <vector>
 
 #include "artisan/common/organized_scan.h"
+#include "artisan/modeling/association.h"
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/reconstruct.h"
@@ -62,11 +62,8 @@ ViewModel reconstructView(const std::vector<OrganizedScan>& frames_same_pose,
                           const ReconstructionParams& params, std::string name);
 
 struct FusionParams {
-  double max_axis_angle_rad = 10.0 * std::numbers::pi / 180.0;   ///< (0, pi/2]
-  double max_axis_distance_m = 0.04;                             ///< > 0
-  double max_axis_distance_radius_fraction = 0.5;                ///< >= 0
-  double max_radius_difference_m = 0.03;                         ///< > 0
-  double max_extent_gap_m = 0.3;                                 ///< >= 0
+  /// Which cylinders are one (modeling/association.h), across and within views.
+  CylinderAssociationParams cylinders;
   double max_normal_angle_rad = 5.0 * std::numbers::pi / 180.0;  ///< (0, pi/2]
   double max_plane_offset_m = 0.05;                              ///< > 0
   double plane_overlap_margin_m = 0.1;                           ///< >= 0

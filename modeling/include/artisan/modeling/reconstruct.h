@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "artisan/common/organized_scan.h"
+#include "artisan/modeling/association.h"
 #include "artisan/modeling/boxes.h"
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/mesh.h"
@@ -34,6 +35,10 @@ struct ReconstructionParams {
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
+  /// One object split into several cylinders (a tank behind a pipe, a pipe behind a support)
+  /// is merged into one before the support refinement refits it (mergeSplitCylinders).
+  bool merge_split_cylinders = true;
+  CylinderAssociationParams split_cylinders;
   SupportRefinementParams support;
   BoxParams boxes;  ///< boxes from perpendicular planar faces, right after extraction
 };
@@ -62,6 +67,8 @@ struct ModelResult {
   std::size_t planar_regions = 0;
   std::size_t quadric_regions = 0;
   std::vector<StageTiming> timings;
+  /// The cylinders merged from pieces of one object (empty when none or disabled).
+  std::vector<SplitCylinderMerge> split_cylinder_merges;
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
   // Intermediate products, for debug images and tests.

@@ -1,0 +1,144 @@
+#include "artisan/modeling/association.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "union_find.h"
+
+namespace artisan::modeling {
+
+namespace {
+
+double distanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
+                      const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d d = p - point;
+  return (d - d.dot(dir) * dir).norm();
+}
+
+}  // namespace
+
+void validate(const CylinderAssociationParams& p) {
+  ARTISAN_THROW_UNLESS(p.max_axis_angle_rad > 0 && p.max_axis_angle_rad <= std::numbers::pi / 2,
+                       "max_axis_angle_rad must be in (0, pi/2], got ", p.max_axis_angle_rad);
+  ARTISAN_THROW_UNLESS(p.max_axis_distance_m > 0, "max_axis_distance_m must be > 0, got ",
+                       p.max_axis_distance_m);
+  ARTISAN_THROW_UNLESS(p.max_radius_difference_m > 0, "max_radius_difference_m must be > 0, got ",
+                       p.max_radius_difference_m);
+  ARTISAN_THROW_UNLESS(p.max_extent_gap_m >= 0, "max_extent_gap_m must be >= 0, got ",
+                       p.max_extent_gap_m);
+  ARTISAN_THROW_UNLESS(p.max_axis_distance_radius_fraction >= 0,
+                       "max_axis_distance_radius_fraction must be >= 0, got ",
+                       p.max_axis_distance_radius_fraction);
+}
+
+bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
+                  const CylinderAssociationParams& p) {
+  const double cos_angle = std::abs(a.axis_direction_F.dot(b.axis_direction_F));
+  if (cos_angle < std::cos(p.max_axis_angle_rad)) return false;
+  if (std::abs(a.radius_m - b.radius_m) > p.max_radius_difference_m) return false;
+  const double gate = std::max(p.max_axis_distance_m, p.max_axis_distance_radius_fraction *
+                                                          std::max(a.radius_m, b.radius_m));
+  // Middles of the segments against the other's axis line.
+  const Eigen::Vector3d mid_a =
+      a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * a.axis_direction_F;
+  const Eigen::Vector3d mid_b =
+      b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * b.axis_direction_F;
+  if (distanceToLine(mid_a, b.axis_point_F, b.axis_direction_F) > gate) return false;
+  if (distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) > gate) return false;
+  // Axial overlap, both on a's axis.
+  const double b0 = (b.axis_point_F - a.axis_point_F).dot(a.axis_direction_F);
+  const double sign = a.axis_direction_F.dot(b.axis_direction_F) >= 0 ? 1.0 : -1.0;
+  // b's point at parameter t is at b0 + sign * t on a's axis (fusion had sign applied twice
+  // here until the merge test below caught it: anti-parallel pieces never overlapped).
+  const double lo_b = b0 + std::min(sign * b.extent_min_m, sign * b.extent_max_m);
+  const double hi_b = b0 + std::max(sign * b.extent_min_m, sign * b.extent_max_m);
+  const double gap = std::max(lo_b - a.extent_max_m, a.extent_min_m - hi_b);
+  return gap <= p.max_extent_gap_m;
+}
+
+std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
+                                                    std::vector<int>& quadric_labels,
+                                                    const CylinderAssociationParams& params) {
+  validate(params);
+  std::vector<int> cyl;  // indices of the cylinders in primitives
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (std::holds_alternative<CylinderPrimitive>(primitives[j].shape))
+      cyl.push_back(static_cast<int>(j));
+  }
+  const int n = static_cast<int>(cyl.size());
+  detail::UnionFind uf(n);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (sameCylinder(std::get<CylinderPrimitive>(primitives[cyl[a]].shape),
+                       std::get<CylinderPrimitive>(primitives[cyl[b]].shape), params)) {
+        uf.join(a, b);
+      }
+    }
+  }
+  std::vector<std::vector<int>> groups(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a) groups[uf.find(a)].push_back(cyl[a]);
+
+  std::vector<SplitCylinderMerge> merges;
+  std::vector<bool> drop(primitives.size(), false);
+  std::unordered_map<int, int> relabel;  // absorbed region -> kept region
+  std::vector<std::size_t> merge_of(primitives.size(), static_cast<std::size_t>(-1));
+  for (const std::vector<int>& g : groups) {
+    if (g.size() < 2) continue;
+    int keep = g.front();
+    for (int j : g) {
+      if (primitives[j].point_count > primitives[keep].point_count) keep = j;
+    }
+    Primitive& kept = primitives[keep];
+    auto& c = std::get<CylinderPrimitive>(kept.shape);
+    SplitCylinderMerge merge;
+    merge.absorbed_ids.push_back(kept.id);
+    double weighted_radius = 0.0;
+    std::size_t points = 0;
+    double lo = c.extent_min_m, hi = c.extent_max_m;
+    for (int j : g) {
+      const Primitive& m = primitives[j];
+      const auto& mc = std::get<CylinderPrimitive>(m.shape);
+      weighted_radius += mc.radius_m * static_cast<double>(m.point_count);
+      points += m.point_count;
+      for (double t : {mc.extent_min_m, mc.extent_max_m}) {
+        const double s =
+            (mc.axis_point_F + t * mc.axis_direction_F - c.axis_point_F).dot(c.axis_direction_F);
+        lo = std::min(lo, s);
+        hi = std::max(hi, s);
+      }
+      if (j == keep) continue;
+      merge.absorbed_ids.push_back(m.id);
+      if (m.region >= 0 && kept.region >= 0) relabel[m.region] = kept.region;
+      drop[j] = true;
+    }
+    if (points > 0) c.radius_m = weighted_radius / static_cast<double>(points);
+    c.extent_min_m = lo;
+    c.extent_max_m = hi;
+    kept.point_count = points;
+    merge_of[keep] = merges.size();
+    merges.push_back(std::move(merge));
+  }
+  if (merges.empty()) return merges;
+  for (int& label : quadric_labels) {
+    if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
+  }
+  std::size_t w = 0;
+  int next_cyl = 0;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (drop[j]) continue;
+    if (std::holds_alternative<CylinderPrimitive>(primitives[j].shape)) {
+      primitives[j].id = "cyl-" + std::to_string(++next_cyl);
+      if (merge_of[j] != static_cast<std::size_t>(-1))
+        merges[merge_of[j]].kept_id = primitives[j].id;
+    }
+    if (w != j) primitives[w] = std::move(primitives[j]);
+    ++w;
+  }
+  primitives.resize(w);
+  return merges;
+}
+
+}  // namespace artisan::modeling

@@ -1,0 +1,114 @@
+// Cylinders of one object: the association test and the merge of one view's pieces.
+#include "artisan/modeling/association.h"
+
+#include <gtest/gtest.h>
+
+#include <variant>
+
+#include "artisan/common/error.h"
+#include "artisan/modeling/reconstruct.h"
+#include "synthetic_scan.h"
+
+namespace artisan::modeling {
+namespace {
+
+Primitive cylinder(const std::string& id, int region, const Eigen::Vector3d& point,
+                   const Eigen::Vector3d& dir, double radius_m, double t0, double t1,
+                   std::size_t points) {
+  CylinderPrimitive c;
+  c.axis_point_F = point;
+  c.axis_direction_F = dir.normalized();
+  c.radius_m = radius_m;
+  c.extent_min_m = t0;
+  c.extent_max_m = t1;
+  Primitive p;
+  p.id = id;
+  p.shape = c;
+  p.region = region;
+  p.point_count = points;
+  return p;
+}
+
+TEST(SplitCylinders, PiecesOfOnePipeMergeAndTheirRegionsJoin) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  std::vector<Primitive> prims = {
+      // One 10 cm pipe seen in two pieces 20 cm apart (a support in front), the far piece
+      // fitted with its axis reversed and 1 cm off.
+      cylinder("cyl-1", 0, Eigen::Vector3d(5, 0, 0), z, 0.100, 0.0, 1.0, 300),
+      cylinder("cyl-2", 1, Eigen::Vector3d(5.01, 0, 2.0), -z, 0.104, 0.0, 0.8, 100),
+      // A parallel pipe of the same radius 0.5 m away, and a thinner one on the same axis.
+      cylinder("cyl-3", 2, Eigen::Vector3d(5, 0.5, 0), z, 0.100, 0.0, 1.0, 200),
+      cylinder("cyl-4", 3, Eigen::Vector3d(5, 0, 3.0), z, 0.040, 0.0, 1.0, 200),
+  };
+  std::vector<int> labels = {0, 1, 1, 2, 3, -1};
+  const auto merges = mergeSplitCylinders(prims, labels);
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].kept_id, "cyl-1");
+  EXPECT_EQ(merges[0].absorbed_ids, (std::vector<std::string>{"cyl-1", "cyl-2"}));
+  ASSERT_EQ(prims.size(), 3u);
+  const auto& c = std::get<CylinderPrimitive>(prims[0].shape);
+  EXPECT_EQ(prims[0].point_count, 400u);
+  EXPECT_NEAR(c.radius_m, (0.100 * 300 + 0.104 * 100) / 400, 1e-12);
+  EXPECT_NEAR(c.extent_min_m, 0.0, 1e-12);
+  EXPECT_NEAR(c.extent_max_m, 2.0, 1e-12);  // the far piece ran from z 2.0 down to 1.2
+  EXPECT_EQ(prims[1].id, "cyl-2");          // renumbered
+  EXPECT_EQ(prims[2].id, "cyl-3");
+  EXPECT_EQ(labels, (std::vector<int>{0, 0, 0, 2, 3, -1}));
+}
+
+TEST(SplitCylinders, BadParamsThrowWithTheValue) {
+  std::vector<Primitive> prims;
+  std::vector<int> labels;
+  CylinderAssociationParams p;
+  p.max_extent_gap_m = -1;
+  try {
+    mergeSplitCylinders(prims, labels, p);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_extent_gap_m must be >= 0, got -1"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// A vertical tank (r 40 cm) with a pipe (r 5 cm) across its front, 6 m away, 2 cm noise, 16
+// frames: the pipe cuts the tank's surface into an upper and a lower region. One tank comes
+// out, refit on both; without the merge it is two cylinders.
+TEST(SplitCylinders, TankBehindAPipeIsOneCylinder) {
+  testing::Scene scene;
+  const double tank_r = 0.40;
+  scene.cylinders.push_back({Eigen::Vector3d(6.0, 0, -1.2), Eigen::Vector3d::UnitZ(), tank_r, 2.4});
+  scene.cylinders.push_back({Eigen::Vector3d(5.2, -1.5, 0.0), Eigen::Vector3d::UnitY(), 0.05, 3.0});
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 3.0, 3.0});
+  testing::SphericalScanner s;
+  s.width = s.height = 128;
+  s.fov_h_rad = s.fov_v_rad = 30 * 3.14159265358979323846 / 180;
+  s.sigma_m = 0.02;
+  s.X_FS = testing::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  const auto frames = testing::scanFrames(scene, s, 16, 31);
+  const auto tanks = [&](const ModelResult& r) {
+    std::vector<const CylinderPrimitive*> out;
+    for (const Primitive& p : r.primitives) {
+      const auto* c = std::get_if<CylinderPrimitive>(&p.shape);
+      if (c != nullptr && std::abs(c->radius_m - tank_r) < 0.05) out.push_back(c);
+    }
+    return out;
+  };
+  ReconstructionParams off;
+  off.merge_split_cylinders = false;
+  const ModelResult split = reconstruct(frames, off);
+  const ModelResult merged = reconstruct(frames, {});
+  std::printf("tank pieces without the merge: %zu, with: %zu; merges %zu\n", tanks(split).size(),
+              tanks(merged).size(), merged.split_cylinder_merges.size());
+  ASSERT_GE(tanks(split).size(), 2u) << "the scene must split the tank, or it tests nothing";
+  const auto one = tanks(merged);
+  ASSERT_EQ(one.size(), 1u);
+  // The merged tank spans both pieces: from below the pipe to above it.
+  EXPECT_LT(one[0]->extent_max_m - one[0]->extent_min_m, 2.4 + 0.1);
+  EXPECT_GT(one[0]->extent_max_m - one[0]->extent_min_m, 1.5);
+  EXPECT_NEAR(one[0]->radius_m, tank_r, 0.01);
+}
+
+}  // namespace
+}  // namespace artisan::modeling
