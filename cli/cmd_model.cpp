@@ -224,8 +224,8 @@ void runModel(const ModelOptions& o) {
   for (const auto& m : result.split_cylinder_merges) {
     std::string pieces;
     for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
-    std::printf("%s: one object split into %zu pieces (extraction's %s), merged into one\n",
-                m.kept_id.c_str(), m.absorbed_ids.size(), pieces.c_str());
+    std::printf("%s: one object split into %zu pieces (%s), merged into one\n", m.kept_id.c_str(),
+                m.absorbed_ids.size(), pieces.c_str());
   }
   std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
               result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <unordered_map>
 #include <variant>
 
@@ -61,7 +62,8 @@ bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
 
 std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
                                                     std::vector<int>& quadric_labels,
-                                                    const CylinderAssociationParams& params) {
+                                                    const CylinderAssociationParams& params,
+                                                    std::vector<std::size_t>* new_index) {
   validate(params);
   std::vector<int> cyl;  // indices of the cylinders in primitives
   for (std::size_t j = 0; j < primitives.size(); ++j) {
@@ -83,6 +85,8 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
 
   std::vector<SplitCylinderMerge> merges;
   std::vector<bool> drop(primitives.size(), false);
+  std::vector<std::size_t> joined(primitives.size());  // old index -> the old index it joins
+  std::iota(joined.begin(), joined.end(), 0);
   std::unordered_map<int, int> relabel;  // absorbed region -> kept region
   std::vector<std::size_t> merge_of(primitives.size(), static_cast<std::size_t>(-1));
   for (const std::vector<int>& g : groups) {
@@ -113,6 +117,7 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
       merge.absorbed_ids.push_back(m.id);
       if (m.region >= 0 && kept.region >= 0) relabel[m.region] = kept.region;
       drop[j] = true;
+      joined[j] = static_cast<std::size_t>(keep);
     }
     if (points > 0) c.radius_m = weighted_radius / static_cast<double>(points);
     c.extent_min_m = lo;
@@ -121,7 +126,12 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
     merge_of[keep] = merges.size();
     merges.push_back(std::move(merge));
   }
-  if (merges.empty()) return merges;
+  std::vector<std::size_t> moved_to(primitives.size());
+  std::iota(moved_to.begin(), moved_to.end(), 0);
+  if (merges.empty()) {
+    if (new_index != nullptr) *new_index = std::move(moved_to);
+    return merges;
+  }
   for (int& label : quadric_labels) {
     if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
   }
@@ -135,9 +145,14 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
         merges[merge_of[j]].kept_id = primitives[j].id;
     }
     if (w != j) primitives[w] = std::move(primitives[j]);
+    moved_to[j] = w;
     ++w;
   }
   primitives.resize(w);
+  if (new_index != nullptr) {
+    new_index->resize(moved_to.size());
+    for (std::size_t j = 0; j < moved_to.size(); ++j) (*new_index)[j] = moved_to[joined[j]];
+  }
   return merges;
 }
 

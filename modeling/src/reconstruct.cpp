@@ -7,6 +7,8 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <string>
+#include <unordered_map>
 #include <variant>
 
 #include "artisan/common/cancel.h"
@@ -15,6 +17,37 @@
 namespace artisan::modeling {
 
 namespace {
+
+/// After a merge (new_index: old primitive index -> new), the support reports follow their
+/// primitives; a merged cylinder's report holds the union of its pieces' supports.
+void remapSupport(std::vector<SupportRefinement>& reports,
+                  const std::vector<std::size_t>& new_index,
+                  const std::vector<Primitive>& primitives) {
+  std::vector<SupportRefinement> out;
+  std::unordered_map<std::size_t, std::size_t> at;  // new primitive index -> position in out
+  for (SupportRefinement& r : reports) {
+    if (r.primitive >= new_index.size()) continue;
+    const std::size_t target = new_index[r.primitive];
+    r.primitive = target;
+    const auto [it, added] = at.emplace(target, out.size());
+    if (added) {
+      out.push_back(std::move(r));
+      continue;
+    }
+    SupportRefinement& m = out[it->second];
+    m.pixels.insert(m.pixels.end(), r.pixels.begin(), r.pixels.end());
+    std::sort(m.pixels.begin(), m.pixels.end());
+    m.pixels.erase(std::unique(m.pixels.begin(), m.pixels.end()), m.pixels.end());
+    m.support_points = m.pixels.size();
+    m.region_points += r.region_points;
+    m.refit = m.refit || r.refit;
+  }
+  for (SupportRefinement& m : out) {
+    if (const auto* c = std::get_if<CylinderPrimitive>(&primitives[m.primitive].shape))
+      m.radius_after_m = c->radius_m;
+  }
+  reports = std::move(out);
+}
 
 /// Wall-clock and this thread's CPU time per stage: on a loaded machine the wall time of a
 /// stage says little about its cost; the CPU time is what the 50 ms target is about.
@@ -101,6 +134,25 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   if (params.support.enabled) {
     out.support_refinements =
         refineCylinderSupport(out.primitives, averaged, out.sigma_m, params.support);
+    if (params.merge_split_cylinders) {
+      // Pieces whose first fits differed (an axis tilted by the occluder's edge) can converge
+      // on the same object once each is refit on the pixels its model explains.
+      std::vector<std::string> ids_before;
+      for (const Primitive& p : out.primitives) ids_before.push_back(p.id);
+      std::vector<std::size_t> new_index;
+      auto merges =
+          mergeSplitCylinders(out.primitives, quadric.labels, params.split_cylinders, &new_index);
+      if (!merges.empty()) {
+        remapSupport(out.support_refinements, new_index, out.primitives);
+        std::unordered_map<std::string, std::string> id_after;
+        for (std::size_t j = 0; j < ids_before.size(); ++j)
+          id_after[ids_before[j]] = out.primitives[new_index[j]].id;
+        for (SplitCylinderMerge& m : out.split_cylinder_merges) m.kept_id = id_after[m.kept_id];
+        out.split_cylinder_merges.insert(out.split_cylinder_merges.end(),
+                                         std::make_move_iterator(merges.begin()),
+                                         std::make_move_iterator(merges.end()));
+      }
+    }
     out.timings.push_back(clock.lap("support refinement"));
   }
   out.rejected = std::move(extraction.rejected);

@@ -41,7 +41,9 @@ TEST(SplitCylinders, PiecesOfOnePipeMergeAndTheirRegionsJoin) {
       cylinder("cyl-4", 3, Eigen::Vector3d(5, 0, 3.0), z, 0.040, 0.0, 1.0, 200),
   };
   std::vector<int> labels = {0, 1, 1, 2, 3, -1};
-  const auto merges = mergeSplitCylinders(prims, labels);
+  std::vector<std::size_t> new_index;
+  const auto merges = mergeSplitCylinders(prims, labels, {}, &new_index);
+  EXPECT_EQ(new_index, (std::vector<std::size_t>{0, 0, 1, 2}));
   ASSERT_EQ(merges.size(), 1u);
   EXPECT_EQ(merges[0].kept_id, "cyl-1");
   EXPECT_EQ(merges[0].absorbed_ids, (std::vector<std::string>{"cyl-1", "cyl-2"}));

@@ -39,8 +39,10 @@ bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
 
 /// One merge of mergeSplitCylinders.
 struct SplitCylinderMerge {
-  std::string kept_id;                    ///< the id the merged cylinder has now
-  std::vector<std::string> absorbed_ids;  ///< the pieces' ids before the merge (kept first)
+  std::string kept_id;  ///< the id the merged cylinder has now
+  /// The pieces' ids when they were merged (kept first): extraction's ids, or after the support
+  /// refinement the ids of the first merge's output.
+  std::vector<std::string> absorbed_ids;
 };
 
 /// Merges the cylinders of one view that sameCylinder associates (transitively): each group
@@ -49,9 +51,12 @@ struct SplitCylinderMerge {
 /// and their regions' pixels in `quadric_labels` are relabelled to the kept member's region, so
 /// that the merged cylinder's region is the union. Cylinders are renumbered cyl-1..n in order.
 /// The merged cylinder's fit RMS and sigmas are the kept member's until a refit (the support
-/// refinement) replaces them. Throws artisan::Error on invalid params.
+/// refinement) replaces them. When `new_index` is given it receives, per primitive before the
+/// merge, its index after it (an absorbed piece: the index of the cylinder it joined). Throws
+/// artisan::Error on invalid params.
 std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
                                                     std::vector<int>& quadric_labels,
-                                                    const CylinderAssociationParams& params = {});
+                                                    const CylinderAssociationParams& params = {},
+                                                    std::vector<std::size_t>* new_index = nullptr);
 
 }  // namespace artisan::modeling

@@ -36,7 +36,8 @@ struct ReconstructionParams {
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
   /// One object split into several cylinders (a tank behind a pipe, a pipe behind a support)
-  /// is merged into one before the support refinement refits it (mergeSplitCylinders).
+  /// is merged into one before the support refinement refits it (mergeSplitCylinders), and
+  /// again after it: pieces whose first fits differed can converge on the same object.
   bool merge_split_cylinders = true;
   CylinderAssociationParams split_cylinders;
   SupportRefinementParams support;
