@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <variant>
 
@@ -222,6 +223,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
   int next_quad = 1;
   int next_sphere = 1;
   int next_box = 1;
+  int next_torus = 1;
+  std::vector<int> torus_views;  // per fused torus (in order): the view it came from
   for (const std::vector<int>& g : groups) {
     if (g.empty()) continue;
     FusedPrimitive fused;
@@ -286,10 +289,30 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       fused.primitive.id = "sph-" + std::to_string(next_sphere++);  // not merged across views
     } else if (std::holds_alternative<BoxPrimitive>(fused.primitive.shape)) {
       fused.primitive.id = "box-" + std::to_string(next_box++);  // not merged across views
+    } else if (std::holds_alternative<TorusSegmentPrimitive>(fused.primitive.shape)) {
+      fused.primitive.id = "tor-" + std::to_string(next_torus++);  // not merged across views
+      torus_views.push_back(refs[best].view);
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);
     }
     out.primitives.push_back(std::move(fused));
+  }
+  // A torus names the cylinders it joins by its view's ids: rename them to the fused ones.
+  std::map<std::pair<int, std::string>, std::string> fused_id;
+  for (const FusedPrimitive& f : out.primitives) {
+    for (const auto& [view, index] : f.members) {
+      fused_id[{view, views[view].primitives[index].id}] = f.primitive.id;
+    }
+  }
+  std::size_t torus_index = 0;
+  for (FusedPrimitive& f : out.primitives) {
+    auto* torus = std::get_if<TorusSegmentPrimitive>(&f.primitive.shape);
+    if (torus == nullptr) continue;
+    const int view = torus_views[torus_index++];
+    for (std::string& id : torus->joins) {
+      const auto it = fused_id.find({view, id});
+      if (it != fused_id.end()) id = it->second;
+    }
   }
   return out;
 }

@@ -99,6 +99,12 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
         refineCylinderSupport(out.primitives, averaged, out.sigma_m, params.support);
     out.timings.push_back(clock.lap("support refinement"));
   }
+  if (params.torus.enabled) {
+    out.torus_decisions =
+        findTorusSegments(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
+    for (const TorusDecision& d : out.torus_decisions) out.torus_segments += d.ok ? 1 : 0;
+    out.timings.push_back(clock.lap("torus segments"));
+  }
   out.rejected = std::move(extraction.rejected);
   out.planar_labels = std::move(planar.labels);
   out.quadric_labels = std::move(quadric.labels);

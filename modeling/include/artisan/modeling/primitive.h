@@ -60,12 +60,27 @@ struct BoxPrimitive {
   std::vector<int> face_regions;
 };
 
+/// A torus segment, a pipe elbow (modeling/torus.h: seeded from two cylinders meeting at an
+/// angle, refined along the sensor's rays). Frame T: the tube's centre line is the arc of radius
+/// major_radius_m in the x_T-y_T plane centred at T's origin, from angle 0 on +x_T to sweep_rad
+/// counter-clockwise about +z_T; the tube's radius is minor_radius_m. The ends are open (the
+/// pipes it joins continue there), as scenes' TorusSegment.
+struct TorusSegmentPrimitive {
+  Eigen::Isometry3d X_FT = Eigen::Isometry3d::Identity();
+  double major_radius_m = 0.0;
+  double minor_radius_m = 0.0;
+  double sweep_rad = 0.0;  ///< (0, 2 pi]
+  /// Ids of the cylinder primitives it joins ("cyl-2", "cyl-5"; the one at angle 0 first), so a
+  /// pipe run reads cylinder - elbow - cylinder. Empty when it joins none.
+  std::vector<std::string> joins;
+};
+
 using PrimitiveShape = std::variant<PlanePrimitive, CylinderPrimitive, QuadricPrimitive,
-                                    SpherePrimitive, BoxPrimitive>;
+                                    SpherePrimitive, BoxPrimitive, TorusSegmentPrimitive>;
 
 /// One primitive and the evidence behind it.
 struct Primitive {
-  std::string id;  ///< "pl-1", "cyl-3", "quad-2", "sph-1", "box-1"
+  std::string id;  ///< "pl-1", "cyl-3", "quad-2", "sph-1", "box-1", "tor-1"
   PrimitiveShape shape;
   double fit_rms_m = 0.0;  ///< RMS of the point residuals of the final fit, metres
   std::size_t point_count = 0;

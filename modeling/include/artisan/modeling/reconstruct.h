@@ -15,6 +15,7 @@
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/segmentation.h"
 #include "artisan/modeling/support.h"
+#include "artisan/modeling/torus.h"
 
 namespace artisan::modeling {
 
@@ -36,6 +37,8 @@ struct ReconstructionParams {
   ExtractionParams extraction;
   SupportRefinementParams support;
   BoxParams boxes;  ///< boxes from perpendicular planar faces, right after extraction
+  /// Elbows (torus segments) between cylinders meeting at an angle, after support refinement.
+  TorusParams torus;
 };
 
 struct StageTiming {
@@ -64,6 +67,9 @@ struct ModelResult {
   std::vector<StageTiming> timings;
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
+  /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
+  std::vector<TorusDecision> torus_decisions;
+  std::size_t torus_segments = 0;  ///< accepted torus segments
   // Intermediate products, for debug images and tests.
   RangeImage smoothed;
   GridMesh mesh;
