@@ -599,6 +599,45 @@ TangentPoint tangentPoint(const TorusSegmentPrimitive& t, const CylinderPrimitiv
   return out;
 }
 
+/// Where a free bend ends: its pixels beyond the true end lie on the straight pipe that leaves
+/// it tangentially, which the torus still explains for a while (the pipe departs from the arc
+/// only as R (1 / cos(delta) - 1)). The end angle in [t0 + (t1 - t0) / 4, t1] (0.5 degree steps)
+/// that minimises the squared orthogonal residuals of "torus up to it, straight tangent pipe
+/// after it" over the points; angles about `mid` as angleAbout.
+double bendEndAngle(const TorusSegmentPrimitive& t, const std::vector<Eigen::Vector3d>& points,
+                    double t0, double t1, double mid) {
+  const Eigen::Isometry3d X_TF = t.X_FT.inverse();
+  const double big_r = t.major_radius_m, r = t.minor_radius_m;
+  std::vector<Eigen::Vector3d> p_T;
+  std::vector<double> angle;
+  for (const auto& p : points) {
+    p_T.push_back(X_TF * p);
+    angle.push_back(angleAbout(t, p, mid));
+  }
+  constexpr double kStep = std::numbers::pi / 360.0;
+  double best = t1, best_cost = std::numeric_limits<double>::infinity();
+  for (double te = t0 + 0.25 * (t1 - t0); te <= t1 + 1e-12; te += kStep) {
+    const Eigen::Vector3d q(big_r * std::cos(te), big_r * std::sin(te), 0.0);
+    const Eigen::Vector3d tau(-std::sin(te), std::cos(te), 0.0);
+    double cost = 0.0;
+    for (std::size_t i = 0; i < p_T.size(); ++i) {
+      double e;
+      if (angle[i] <= te) {
+        e = std::hypot(std::hypot(p_T[i].x(), p_T[i].y()) - big_r, p_T[i].z()) - r;
+      } else {
+        const Eigen::Vector3d w = p_T[i] - q;
+        e = (w - w.dot(tau) * tau).norm() - r;
+      }
+      cost += e * e;
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = te;
+    }
+  }
+  return best;
+}
+
 /// One seed hypothesis family: a cylinder end and the bend directions to try.
 struct EndSeed {
   const Primitive* cylinder = nullptr;
@@ -912,6 +951,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
         if (t1 < t0 || t1 > torus.sweep_rad + 2.0 * params.sweep_margin_rad) t1 = torus.sweep_rad;
       }
       if (t0 < -2.0 * params.sweep_margin_rad || t0 > 0.5 * torus.sweep_rad) t0 = 0.0;
+      if (cb == nullptr) t1 = bendEndAngle(torus, sel.points, t0, t1, mid);
       if (t1 - t0 > 1e-3) setArc(torus, t0, t1);
       torus.joins = {seed.cylinder->id};
       if (seed.other != nullptr) torus.joins.push_back(seed.other->id);

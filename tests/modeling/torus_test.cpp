@@ -1,0 +1,276 @@
+// Torus segments (pipe elbows, issue 6): modeling's ray-torus intersection, the along-ray fit
+// (exact recovery without noise; bias and 95% interval coverage over random noisy elbows) and
+// the seed of an elbow joint. The intersection is also checked against scenes' exact quartic in
+// tests/twin/torus_test.cpp (modeling's tests do not link scenes/).
+#include "artisan/modeling/torus.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "artisan/common/error.h"
+
+namespace artisan::modeling {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TorusSegmentPrimitive elbow(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R, double major,
+                            double minor, double sweep) {
+  TorusSegmentPrimitive t;
+  t.X_FT.linear() = R;
+  t.X_FT.translation() = centre;
+  t.major_radius_m = major;
+  t.minor_radius_m = minor;
+  t.sweep_rad = sweep;
+  return t;
+}
+
+// Closed-form cases in the torus frame (identity pose): rays along -z onto the tube's top,
+// along -x onto its outer equator, through the hole, and past the segment's open end.
+TEST(TorusIntersection, ClosedFormCases) {
+  constexpr double kTol = 1e-9;  // Illinois stops at 1e-10 m
+  const double R = 0.25, r = 0.1;
+  const TorusSegmentPrimitive t = elbow({0, 0, 0}, Eigen::Matrix3d::Identity(), R, r, kPi / 2);
+  const double a = kPi / 4;  // the middle of the sweep
+  const Eigen::Vector3d mid(R * std::cos(a), R * std::sin(a), 0.0);
+  struct Case {
+    const char* what;
+    Eigen::Vector3d origin, u;
+    bool hit, in_sweep;
+    double range;
+  };
+  const Case cases[] = {
+      {"top of the tube from 5 m above",
+       mid + Eigen::Vector3d(0, 0, 5),
+       {0, 0, -1},
+       true,
+       true,
+       5 - r},
+      {"outer equator from 5 m out", 5.25 * Eigen::Vector3d(std::cos(a), std::sin(a), 0),
+       -Eigen::Vector3d(std::cos(a), std::sin(a), 0), true, true, 5.25 - R - r},
+      {"down through the hole", {0, 0, 5}, {0, 0, -1}, false, false, 0},
+      {"across the inner side at 45 deg from the centre",
+       {0, 0, 0},
+       {std::cos(a), std::sin(a), 0},
+       true,
+       true,
+       R - r},
+      {"past the open end at angle -45 deg (no tube there)",
+       5.25 * Eigen::Vector3d(std::cos(-a), std::sin(-a), 0),
+       -Eigen::Vector3d(std::cos(-a), std::sin(-a), 0), false, false, 0},
+  };
+  for (const Case& c : cases) {
+    const TorusHit h = torusHitRange(c.origin, c.u.normalized(), t);
+    EXPECT_EQ(h.hit && h.in_sweep, c.hit && c.in_sweep) << c.what;
+    if (c.hit) {
+      EXPECT_NEAR(h.range_m, c.range, kTol) << c.what;
+    }
+  }
+}
+
+// A miss is scored continuously through the silhouette: rays sweeping across the tube's edge
+// give hit ranges that change by no more than the geometry allows between neighbours.
+TEST(TorusIntersection, MissesContinueTheHitRangeThroughTheSilhouette) {
+  const TorusSegmentPrimitive t = elbow({0, 0, 0}, Eigen::Matrix3d::Identity(), 0.25, 0.1, kPi);
+  const Eigen::Vector3d origin(0, 5, 0.0);  // looking at the tube's far side along -y
+  double previous = std::nan("");
+  int hits = 0, misses = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double z = -0.2 + 0.4 * k / 400.0;  // across the tube (|z| <= r hits near the top)
+    const Eigen::Vector3d u = (Eigen::Vector3d(0, 0.25, z) - origin).normalized();
+    const TorusHit h = torusHitRange(origin, u, t);
+    (h.hit ? hits : misses)++;
+    EXPECT_TRUE(std::isfinite(h.range_m)) << z;
+    if (std::isfinite(previous)) {
+      EXPECT_LT(std::abs(h.range_m - previous), 0.05) << z;
+    }
+    previous = h.range_m;
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100);
+}
+
+// Visible points of `truth` seen from `origin` on a grid of rays `pitch_rad` apart (a
+// Perceptron-like 4 mrad), each moved along its ray by N(0, sigma).
+std::vector<Eigen::Vector3d> scanElbow(const TorusSegmentPrimitive& truth,
+                                       const Eigen::Vector3d& origin, double pitch_rad,
+                                       double sigma_m, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, sigma_m);
+  const Eigen::Vector3d mid = truth.X_FT * Eigen::Vector3d(truth.major_radius_m, 0, 0);
+  const Eigen::Vector3d centre = truth.X_FT.translation();
+  const Eigen::Vector3d look = (0.5 * (mid + centre) - origin).normalized();
+  const Eigen::Vector3d e1 = look.unitOrthogonal(), e2 = look.cross(e1);
+  const double range = (centre - origin).norm();
+  const int half =
+      static_cast<int>((truth.major_radius_m + 2 * truth.minor_radius_m) / range / pitch_rad) + 2;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = -half; i <= half; ++i) {
+    for (int j = -half; j <= half; ++j) {
+      const Eigen::Vector3d u = (look + i * pitch_rad * e1 + j * pitch_rad * e2).normalized();
+      const TorusHit h = torusHitRange(origin, u, truth);
+      if (!h.hit || !h.in_sweep) continue;
+      points.push_back(origin + (h.range_m + noise(rng)) * u);
+    }
+  }
+  return points;
+}
+
+TorusSegmentPrimitive perturbed(const TorusSegmentPrimitive& t, std::mt19937& rng, double d_m) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TorusSegmentPrimitive s = t;
+  s.X_FT.translation() += d_m * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  s.X_FT.linear() =
+      (Eigen::AngleAxisd(0.05 * u(rng), Eigen::Vector3d::UnitX()) * t.X_FT.linear()).eval();
+  s.major_radius_m += d_m * u(rng);
+  s.minor_radius_m += 0.5 * d_m * u(rng);
+  return s;
+}
+
+TorusSegmentPrimitive widened(TorusSegmentPrimitive t) {
+  t.X_FT.linear() = t.X_FT.linear() * Eigen::AngleAxisd(-0.3, Eigen::Vector3d::UnitZ()).matrix();
+  t.sweep_rad += 0.6;
+  return t;
+}
+
+TEST(TorusFit, NoiseFreeElbowIsRecoveredExactly) {
+  constexpr double kTol_m = 1e-5;  // exact data; LM stops at its default tolerances
+  std::mt19937 rng(7);
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  const TorusSegmentPrimitive truth = elbow({5, 0.3, 0.9}, R, 0.25, 0.1, kPi / 2);
+  const Eigen::Vector3d origin(0, 0, 1.8);
+  const auto points = scanElbow(truth, origin, 0.004, 0.0, rng);
+  ASSERT_GT(points.size(), 100u);
+  TorusParams params;
+  // The start's window covers the data with a margin (as findTorusSegments' does): points
+  // beyond it would be scored on its closing half-balls.
+  TorusSegmentPrimitive start = widened(perturbed(truth, rng, 0.02));
+  const TorusFitResult fit = fitTorus(points, origin, 0.005, start, params);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.torus.minor_radius_m, 0.1, kTol_m);
+  EXPECT_NEAR(fit.torus.major_radius_m, 0.25, kTol_m);
+  EXPECT_NEAR((fit.torus.X_FT.translation() - truth.X_FT.translation()).norm(), 0.0, kTol_m);
+  EXPECT_NEAR(std::abs(fit.torus.X_FT.linear().col(2).dot(R.col(2))), 1.0, 1e-8);
+  EXPECT_LT(fit.rms_m, 1e-6);
+  // The sweep is the angles the points cover: the whole elbow, within a pixel's angle.
+  EXPECT_NEAR(fit.torus.sweep_rad, kPi / 2, 0.1);
+}
+
+// 100 random elbows with at least min_points pixels (r 5-12 cm, R 2-3 r, 4-8 m away, random bend
+// plane facing the sensor within 45 degrees), 5 mm along-ray noise (2 cm averaged over 16 frames),
+// 4 mrad pixels, started 2 cm off. Measured (seed 11): see the printout and the README.
+TEST(TorusFit, NoisyElbowsMinorRadiusBiasAndIntervalCoverage) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  constexpr int kTrials = 100;
+  constexpr double kSigma_m = 0.005;
+  TorusParams params;
+  double sum = 0.0, sum_sq = 0.0, sum_major = 0.0;
+  int covered = 0, covered_major = 0, fits = 0, too_small = 0;
+  for (int k = 0; fits < kTrials && k < 3 * kTrials; ++k) {
+    const double minor = 0.05 + 0.07 * U(rng);
+    const double major = minor * (2.0 + U(rng));
+    const double dist = 4.0 + 4.0 * U(rng);
+    const Eigen::Vector3d centre(dist, -0.5 + U(rng), 0.5 + U(rng));
+    // Bend plane normal towards the sensor (-x), tilted up to 45 degrees, spun about it.
+    const Eigen::Matrix3d R =
+        (Eigen::AngleAxisd(2 * kPi * U(rng), Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(kPi / 4 * (2 * U(rng) - 1), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()))
+            .toRotationMatrix();
+    const TorusSegmentPrimitive truth = elbow(centre, R, major, minor, kPi / 2);
+    const Eigen::Vector3d origin(0, 0, 1.5);
+    const auto points = scanElbow(truth, origin, 0.004, kSigma_m, rng);
+    if (points.size() < params.min_points) {
+      ++too_small;  // too few pixels for the fit to be tried at all (by design)
+      continue;
+    }
+    const TorusSegmentPrimitive start = widened(perturbed(truth, rng, 0.02));
+    const TorusFitResult fit = fitTorus(points, origin, kSigma_m, start, params);
+    if (!fit.ok) {
+      ADD_FAILURE() << "trial " << k << ": " << fit.reason;
+      continue;
+    }
+    ++fits;
+    const double e = fit.torus.minor_radius_m - minor;
+    const double e_major = fit.torus.major_radius_m - major;
+    sum += e;
+    sum_sq += e * e;
+    sum_major += e_major;
+    covered += std::abs(e) <= 1.96 * fit.sigma_minor_radius_m ? 1 : 0;
+    covered_major += std::abs(e_major) <= 1.96 * fit.sigma_major_radius_m ? 1 : 0;
+  }
+  ASSERT_EQ(fits, kTrials);
+  const double mean = sum / fits;
+  const double sd = std::sqrt(std::max(0.0, sum_sq / fits - mean * mean));
+  const double se = sd / std::sqrt(static_cast<double>(fits));
+  const double coverage = static_cast<double>(covered) / fits;
+  std::printf(
+      "torus fit over %d elbows (%d more with < min_points pixels skipped): minor radius bias "
+      "%+.3f mm (se %.3f, sd %.3f), 95%% coverage "
+      "%.1f%%; major radius bias %+.3f mm, coverage %.1f%%\n",
+      fits, too_small, 1000 * mean, 1000 * se, 1000 * sd, 100 * coverage, 1000 * sum_major / fits,
+      100.0 * covered_major / fits);
+  // Unbiased within the trials' own resolution (4 standard errors) and 0.5 mm.
+  EXPECT_LT(std::abs(mean), std::max(4 * se, 0.0005));
+  // 95% intervals: with 100 trials, 88% is 2.3 binomial sigmas below 95%.
+  EXPECT_GE(coverage, 0.88);
+  EXPECT_LE(coverage, 0.995);
+}
+
+TEST(TorusSeed, ElbowJointGivesTheTangentArc) {
+  // Pipe a along +x ending at (-0.25, 0, 0); pipe b along +y from (0, 0.25, 0): a 90 degree
+  // bend of R 0.25 about (-0.25, 0.25, 0).
+  CylinderPrimitive a{{-1, 0, 0}, {1, 0, 0}, 0.1, 0.1, 0.0, 0.75};
+  CylinderPrimitive b{{0, 1, 0}, {0, 1, 0}, 0.1, 0.1, -0.75, 0.0};
+  const TorusSeed s = seedTorusFromElbow(a, b, TorusParams{});
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_NEAR(s.torus.major_radius_m, 0.25, 1e-12);
+  EXPECT_NEAR(s.torus.minor_radius_m, 0.1, 1e-12);
+  EXPECT_NEAR(s.torus.sweep_rad, kPi / 2, 1e-12);
+  EXPECT_NEAR((s.torus.X_FT.translation() - Eigen::Vector3d(-0.25, 0.25, 0)).norm(), 0, 1e-12);
+  // The arc starts on a's end and ends on b's.
+  const TorusSegmentPrimitive& t = s.torus;
+  EXPECT_NEAR((t.X_FT * Eigen::Vector3d(0.25, 0, 0) - Eigen::Vector3d(-0.25, 0, 0)).norm(), 0,
+              1e-12);
+  const Eigen::Vector3d end =
+      t.X_FT * Eigen::Vector3d(0.25 * std::cos(t.sweep_rad), 0.25 * std::sin(t.sweep_rad), 0);
+  EXPECT_NEAR((end - Eigen::Vector3d(0, 0.25, 0)).norm(), 0, 1e-12);
+  // A reducer is no elbow.
+  b.radius_m = 0.2;
+  const TorusSeed r = seedTorusFromElbow(a, b, TorusParams{});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("reducer"), std::string::npos) << r.reason;
+}
+
+TEST(TorusFit, BadInputThrowsAndDegenerateInputIsARejection) {
+  const TorusSegmentPrimitive t = elbow({5, 0, 1}, Eigen::Matrix3d::Identity(), 0.25, 0.1, kPi / 2);
+  std::vector<Eigen::Vector3d> few(5, Eigen::Vector3d(4.8, 0.1, 1));
+  try {
+    fitTorus(few, {0, 0, 0}, -0.01, t, TorusParams{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("-0.01"), std::string::npos) << e.what();
+  }
+  TorusParams bad;
+  bad.min_gain = 0;
+  EXPECT_THROW(fitTorus(few, {0, 0, 0}, 0.01, t, bad), Error);
+  const TorusFitResult r = fitTorus(few, {0, 0, 0}, 0.01, t, TorusParams{});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("too few points"), std::string::npos) << r.reason;
+  std::vector<Eigen::Vector3d> nan(50, Eigen::Vector3d(std::nan(""), 0, 0));
+  EXPECT_FALSE(fitTorus(nan, {0, 0, 0}, 0.01, t, TorusParams{}).ok);
+  // Run twice: the same answer.
+  std::mt19937 rng(3);
+  const auto points = scanElbow(t, {0, 0, 1.5}, 0.004, 0.005, rng);
+  const TorusFitResult f1 = fitTorus(points, {0, 0, 1.5}, 0.005, t, TorusParams{});
+  const TorusFitResult f2 = fitTorus(points, {0, 0, 1.5}, 0.005, t, TorusParams{});
+  EXPECT_EQ(f1.torus.minor_radius_m, f2.torus.minor_radius_m);
+}
+
+}  // namespace
+}  // namespace artisan::modeling
