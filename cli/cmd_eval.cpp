@@ -111,6 +111,34 @@ void runEval(const EvalOptions& o) {
       false_shape_ids.push_back(world.primitives[i].primitive.id);
     out["false_" + kind] = false_shape_ids;
   }
+  // Torus segments (elbows).
+  {
+    json rows = json::array();
+    for (const auto& m : report.tori) {
+      json row = {{"object", m.truth_name},
+                  {"visible", m.visible},
+                  {"visible_pixels", m.visible_pixels},
+                  {"found", m.primitive >= 0},
+                  {"true_major_radius_m", m.true_major_radius_m},
+                  {"true_minor_radius_m", m.true_minor_radius_m},
+                  {"true_sweep_rad", m.true_sweep_rad}};
+      if (m.primitive >= 0) {
+        row["primitive"] = m.primitive_id;
+        row["midpoint_offset_m"] = m.midpoint_offset_m;
+        row["center_offset_m"] = m.center_offset_m;
+        row["minor_radius_error_m"] = m.minor_radius_error_m;
+        row["major_radius_error_m"] = m.major_radius_error_m;
+        row["sweep_error_rad"] = m.sweep_error_rad;
+      }
+      rows.push_back(row);
+    }
+    out["tori"] = rows;
+    out["tori_visible"] = report.true_tori_visible;
+    out["tori_found"] = report.true_tori_found;
+    json false_ids_t = json::array();
+    for (int i : report.false_tori) false_ids_t.push_back(world.primitives[i].primitive.id);
+    out["false_tori"] = false_ids_t;
+  }
 
   if (!o.json_output) {
     // "pixels": how many pixels of the label image the object covers (- without one): a
@@ -161,6 +189,19 @@ void runEval(const EvalOptions& o) {
                 report.true_spheres_found, report.true_spheres_visible,
                 visible.empty() ? "(all, no label image)" : "visible", report.false_spheres.size(),
                 report.true_boxes_found, report.true_boxes_visible, report.false_boxes.size());
+    for (const auto& m : report.tori) {
+      if (!m.visible || m.primitive < 0) continue;
+      const std::string pixels = m.visible_pixels >= 0 ? std::to_string(m.visible_pixels) : "-";
+      std::printf(
+          "%-24s %-8s %7s  %s  true r %.2f cm R %.3f m  minor err %+.1f mm  major err %+.1f mm  "
+          "centre off %.1f mm\n",
+          m.truth_name.c_str(), "torus", pixels.c_str(), m.primitive_id.c_str(),
+          100 * m.true_minor_radius_m, m.true_major_radius_m, 1000 * m.minor_radius_error_m,
+          1000 * m.major_radius_error_m, 1000 * m.center_offset_m);
+    }
+    std::printf("torus segments: %d of %d %s found, %zu false\n", report.true_tori_found,
+                report.true_tori_visible, visible.empty() ? "(all, no label image)" : "visible",
+                report.false_tori.size());
   }
 
   if (!o.segmentation.empty()) {

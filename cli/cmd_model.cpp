@@ -35,6 +35,7 @@ struct ModelOptions {
   bool json = false;
   bool timings = false;
   bool refine_poses = false;
+  bool no_tori = false;
   double sigma_m = 0.0;
 };
 
@@ -56,6 +57,13 @@ std::string describe(const modeling::Primitive& p) {
     std::snprintf(buf, sizeof buf, "box %.3f x %.3f x %.3f m  centre (%.3f %.3f %.3f)  %zu faces",
                   b->size_m.x(), b->size_m.y(), b->size_m.z(), c.x(), c.y(), c.z(),
                   b->face_ids.size());
+  } else if (const auto* t = std::get_if<modeling::TorusSegmentPrimitive>(&p.shape)) {
+    const Eigen::Vector3d c = t->X_FT.translation();
+    std::snprintf(
+        buf, sizeof buf, "torus r %.4f m  R %.3f m  sweep %.1f deg  centre (%.3f %.3f %.3f)%s%s%s",
+        t->minor_radius_m, t->major_radius_m, t->sweep_rad * 180.0 / M_PI, c.x(), c.y(), c.z(),
+        t->joins.empty() ? "" : "  joins ", t->joins.empty() ? "" : t->joins.front().c_str(),
+        t->joins.size() < 2 ? "" : (" " + t->joins[1]).c_str());
   } else {
     std::snprintf(buf, sizeof buf, "unclassified quadric");
   }
@@ -79,6 +87,7 @@ void runModel(const ModelOptions& o) {
     params.roi.col_end = static_cast<int>(v[3]);
   }
   params.sigma_m = o.sigma_m;
+  params.torus.enabled = !o.no_tori;
   // Frames from several sensor poses are several views: each pose's frames are averaged and
   // modelled, then the views are fused into one world model (modeling/fusion.h).
   OutputGuard guard;  // a failure half-way (or Ctrl-C, --time-limit) leaves no partial outputs
@@ -184,6 +193,17 @@ void runModel(const ModelOptions& o) {
                                {"reason", r.reason},
                                {"points", r.point_count}});
     }
+    for (const auto& d : result.torus_decisions) {
+      j["torus_decisions"].push_back({{"a", d.a},
+                                      {"b", d.b},
+                                      {"ok", d.ok},
+                                      {"reason", d.reason},
+                                      {"points", d.points},
+                                      {"rms_m", d.rms_m},
+                                      {"gain_over_cylinders", d.gain_over_cylinders},
+                                      {"gain_over_plane", d.gain_over_plane},
+                                      {"gain_over_cylinder", d.gain_over_cylinder}});
+    }
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
@@ -251,6 +271,8 @@ void addModelCommand(CLI::App& app) {
                   "artisan plan --obstacle-points");
   cmd->add_flag("--json", options->json, "Print the result as JSON");
   cmd->add_flag("--timings", options->timings, "Print the CPU and wall time of each stage");
+  cmd->add_flag("--no-tori", options->no_tori,
+                "Do not look for pipe elbows (torus segments) at the cylinders' ends");
   cmd->add_flag("--refine-poses", options->refine_poses,
                 "Several poses: register each view onto the first (point-to-plane ICP) before "
                 "fusing, for poses known only approximately; prints each correction");

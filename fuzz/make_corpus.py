@@ -191,6 +191,15 @@ def world_seeds():
              "faces": ["pl-3", "pl-7"], "face_regions": [3, 7], "fit_rms": 0.004,
              "points": 900, "status": "accepted", "source": {"scans": ["a.pcd"], "region": 3}}]},
         indent=1))
+    write("world", "torus.json", json.dumps({
+        "format": "artisan-world", "version": 1, "units": "m",
+        "primitives": [
+            {"id": "tor-1", "type": "torus_segment", "center": [5, 0.3, 0.9],
+             "orientation": [0.7071068, 0, -0.7071068, 0], "major_radius": 0.25,
+             "minor_radius": 0.1, "sweep": 1.5707963, "joins": ["cyl-1", "cyl-2"],
+             "fit_rms": 0.005, "points": 144, "status": "candidate",
+             "sigma": {"radius": 0.001, "axis_deg": 0.5, "position": 0.003},
+             "source": {"scans": ["a.pcd"], "region": -1}}]}, indent=1))
     write("world", "empty.json", json.dumps({"format": "artisan-world", "version": 1,
                                              "primitives": []}))
 

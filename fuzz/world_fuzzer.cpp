@@ -34,6 +34,12 @@ void checkPrimitive(const artisan::modeling::Primitive& p) {
     ARTISAN_DEMAND(box->size_m.allFinite() && box->size_m.minCoeff() > 0);
     const Eigen::Matrix3d R = box->X_FB.linear();
     ARTISAN_DEMAND((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+  } else if (const auto* torus = std::get_if<artisan::modeling::TorusSegmentPrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(torus->X_FT.matrix().allFinite());
+    ARTISAN_DEMAND(torus->minor_radius_m > 0 && torus->major_radius_m > torus->minor_radius_m);
+    ARTISAN_DEMAND(torus->sweep_rad > 0 && torus->sweep_rad <= 2 * M_PI + 1e-9);
+    const Eigen::Matrix3d R = torus->X_FT.linear();
+    ARTISAN_DEMAND((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
   }
 }
 

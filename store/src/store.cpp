@@ -28,7 +28,7 @@ constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE artisan_meta(
   key TEXT PRIMARY KEY NOT NULL,
   value TEXT NOT NULL);
-INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '2');
+INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '3');
 CREATE TABLE worlds(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   label TEXT NOT NULL,
@@ -39,7 +39,8 @@ CREATE TABLE primitives(
   world_id INTEGER NOT NULL REFERENCES worlds(id),
   primitive_id TEXT NOT NULL,
   position INTEGER NOT NULL,
-  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box')),
+  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box',
+                                    'torus_segment')),
   status TEXT NOT NULL CHECK (status IN ('candidate', 'accepted', 'rejected')),
   json TEXT NOT NULL,
   PRIMARY KEY (world_id, primitive_id),
@@ -97,7 +98,8 @@ struct Store::Impl {
   StoreOptions options;
   Connection db;
   bool read_only = false;
-  /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes
+  /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes,
+  /// version 2 stores no torus segments
   /// (their primitives table's CHECK lists plane, cylinder and quadric only).
   mutable long long schema_version = kSchemaVersion;
 
@@ -227,6 +229,15 @@ std::int64_t Store::importWorld(const twin::WorldModel& world, const std::string
   // What is stored must load back: the same checks as a world file (NaN, empty ids, ...).
   twin::worldFromJsonString(text, s.name() + ": world to import");
   const json document = json::parse(text);
+  if (s.schema_version < 3) {
+    for (const auto& primitive : document.at("primitives")) {
+      const std::string type = primitive.at("type").get<std::string>();
+      ARTISAN_THROW_UNLESS(type != "torus_segment", s.name(), ": a store of schema version ",
+                           s.schema_version, " cannot hold ", type, " primitives (",
+                           primitive.at("id").get<std::string>(),
+                           "): import the world into a new store");
+    }
+  }
   if (s.schema_version < 2) {
     for (const auto& primitive : document.at("primitives")) {
       const std::string type = primitive.at("type").get<std::string>();

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <random>
 #include <regex>
@@ -173,6 +174,47 @@ TEST(Store, SpheresAndBoxesRoundTripAndTakeDecisions) {
   EXPECT_EQ(old.loadWorld(id).primitives.size(), 2u);
 }
 
+// Torus segments (schema version 3) go through the store; a version-2 store refuses them.
+TEST(Store, TorusSegmentsNeedSchemaVersionThree) {
+  const fs::path dir = scratchDir("torus");
+  Store s = Store::open(dir / "cell.db", OpenMode::kCreateIfMissing);
+  twin::WorldModel world = sampleWorld();
+  twin::WorldPrimitive elbow;
+  elbow.primitive.id = "tor-1";
+  modeling::TorusSegmentPrimitive t;
+  t.X_FT.translation() = Eigen::Vector3d(5, 0.3, 0.9);
+  t.X_FT.linear() = Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  t.major_radius_m = 0.25;
+  t.minor_radius_m = 0.1;
+  t.sweep_rad = M_PI / 2;
+  t.joins = {"cyl-1", "cyl-2"};
+  elbow.primitive.shape = t;
+  world.primitives.push_back(elbow);
+  const std::int64_t id = s.importWorld(world, "elbow", "mem");
+  s.recordDecision(id, "tor-1", twin::Status::kAccepted, "seen on site", "ann");
+  const twin::WorldModel back = s.loadWorld(id);
+  const auto& tb =
+      std::get<modeling::TorusSegmentPrimitive>(back.primitives.back().primitive.shape);
+  EXPECT_NEAR((tb.X_FT.matrix() - t.X_FT.matrix()).norm(), 0.0, 1e-12);
+  EXPECT_EQ(tb.joins, t.joins);
+  EXPECT_EQ(back.primitives.back().status, twin::Status::kAccepted);
+  {
+    RawDb raw(dir / "cell.db");
+    raw.exec("UPDATE artisan_meta SET value = '2' WHERE key = 'schema_version'");
+  }
+  Store old = Store::open(dir / "cell.db", OpenMode::kReadWrite);
+  try {
+    old.importWorld(world, "elbow", "mem");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "a store of schema version 2 cannot hold torus_segment primitives (tor-1)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(old.listWorlds().size(), 1u);
+}
+
 // Pipe joints go through the store with the world and survive decisions.
 TEST(Store, PipeJointsSurviveTheStoreAndDecisions) {
   const fs::path dir = scratchDir("joints");
@@ -203,7 +245,7 @@ TEST(Store, NewStoreHasTheVersionedSchema) {
   { Store::open(file, OpenMode::kCreateIfMissing); }
   RawDb raw(file);
   EXPECT_EQ(raw.rows("SELECT key, value FROM artisan_meta ORDER BY key"),
-            "format|artisan-store\nschema_version|2\n");
+            "format|artisan-store\nschema_version|3\n");
   EXPECT_EQ(raw.rows("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE "
                      "'sqlite_%' ORDER BY name"),
             "artisan_meta\ndecisions\nprimitives\nworlds\n");
@@ -443,8 +485,8 @@ TEST(Store, CorruptOrForeignFilesGiveOneLineErrorsNamingTheFile) {
        storeWith("UPDATE artisan_meta SET value = 'photos' WHERE key = 'format'"),
        "not an Artisan store (format is 'photos', expected 'artisan-store')"},
       {"newer schema", "newer.db",
-       storeWith("UPDATE artisan_meta SET value = '3' WHERE key = 'schema_version'"),
-       "schema version 3 is newer than this artisan reads (2)"},
+       storeWith("UPDATE artisan_meta SET value = '4' WHERE key = 'schema_version'"),
+       "schema version 4 is newer than this artisan reads (3)"},
       {"garbled schema version", "garbled.db",
        storeWith("UPDATE artisan_meta SET value = '1.5' WHERE key = 'schema_version'"),
        "unknown schema version '1.5'"},

@@ -1,6 +1,7 @@
 #include "artisan/twin/collision_world.h"
 
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -17,6 +18,7 @@
 #include <variant>
 
 #include "artisan/common/error.h"
+#include "artisan/twin/export.h"
 #include "artisan/twin/solids.h"
 #include "internal/planar_geometry.h"
 
@@ -225,6 +227,24 @@ CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorld
       ObstacleInfo info{solid.id, ObstacleKind::kSphere, X_WO,
                         Eigen::Vector3d::Constant(solid.radius_m)};
       impl.add(std::move(info), std::make_shared<fcl::Sphered>(solid.radius_m));
+    } else if (solid.kind == Solid::Kind::kTorus) {
+      // FCL has no torus: a BVH (OBBRSS) of its tessellation in its own frame, closed at the
+      // ends. The polygon is inscribed in the tube: with 32 segments it lies within 0.5% of
+      // the radius inside it (inflate through safety_margin_m where that matters).
+      Solid local = solid;
+      local.X_WG = Eigen::Isometry3d::Identity();
+      const TriangleSoup soup = tessellate({local}, 32);
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      model->beginModel();
+      for (const Eigen::Vector3i& t : soup.triangles) {
+        model->addTriangle(soup.vertices_W[t.x()], soup.vertices_W[t.y()], soup.vertices_W[t.z()]);
+      }
+      model->endModel();
+      ObstacleInfo info{solid.id,
+                        ObstacleKind::kTorus,
+                        X_WO,
+                        {solid.major_radius_m, solid.radius_m, solid.sweep_rad}};
+      impl.add(std::move(info), std::move(model));
     } else {
       ObstacleInfo info{solid.id, ObstacleKind::kPlaneBox, X_WO, solid.box_size_m};
       impl.add(std::move(info), std::make_shared<fcl::Boxd>(solid.box_size_m));

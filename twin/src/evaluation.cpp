@@ -106,6 +106,82 @@ void evaluateSpheresAndBoxes(const WorldModel& world, const scenes::Scene& truth
   }
 }
 
+/// The middle point of a torus segment's centre line.
+Eigen::Vector3d arcMiddle(const Eigen::Isometry3d& X_FT, double major_radius_m, double sweep_rad) {
+  return X_FT * Eigen::Vector3d(major_radius_m * std::cos(0.5 * sweep_rad),
+                                major_radius_m * std::sin(0.5 * sweep_rad), 0.0);
+}
+
+void evaluateTori(const WorldModel& world, const scenes::Scene& truth,
+                  const std::vector<int>& visible_pixels, const EvaluationParams& params,
+                  EvaluationReport& report) {
+  struct Pair {
+    std::size_t slot;
+    int primitive;
+    double offset_m;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t oi = 0; oi < truth.objects.size(); ++oi) {
+    const scenes::Object& object = truth.objects[oi];
+    const auto* torus = std::get_if<scenes::TorusSegment>(&object.shape);
+    if (torus == nullptr) continue;
+    TorusMatch m;
+    m.truth_object = static_cast<int>(oi);
+    m.truth_name = object.name;
+    m.role = object.role;
+    m.true_major_radius_m = torus->major_radius_m;
+    m.true_minor_radius_m = torus->minor_radius_m;
+    m.true_sweep_rad = torus->sweep_rad;
+    if (!visible_pixels.empty()) {
+      m.visible_pixels = visible_pixels[oi];
+      m.visible = m.visible_pixels >= params.min_visible_pixels;
+    }
+    const double tol = std::max(params.max_center_offset_m,
+                                params.max_center_offset_size_fraction * torus->major_radius_m);
+    const std::size_t slot = report.tori.size();
+    report.tori.push_back(m);
+    const Eigen::Vector3d mid_W = arcMiddle(object.X_WO, torus->major_radius_m, torus->sweep_rad);
+    for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+      const WorldPrimitive& wp = world.primitives[pi];
+      if (wp.status == Status::kRejected) continue;
+      const auto* t = std::get_if<modeling::TorusSegmentPrimitive>(&wp.primitive.shape);
+      if (t == nullptr) continue;
+      const double offset = (arcMiddle(t->X_FT, t->major_radius_m, t->sweep_rad) - mid_W).norm();
+      if (offset <= tol) pairs.push_back({slot, static_cast<int>(pi), offset});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& a, const Pair& b) { return a.offset_m < b.offset_m; });
+  std::vector<bool> used(world.primitives.size(), false);
+  for (const Pair& p : pairs) {
+    TorusMatch& m = report.tori[p.slot];
+    if (m.primitive >= 0 || used[p.primitive]) continue;
+    used[p.primitive] = true;
+    const modeling::Primitive& prim = world.primitives[p.primitive].primitive;
+    const auto& t = std::get<modeling::TorusSegmentPrimitive>(prim.shape);
+    m.primitive = p.primitive;
+    m.primitive_id = prim.id;
+    m.midpoint_offset_m = p.offset_m;
+    m.center_offset_m =
+        (t.X_FT.translation() - truth.objects[m.truth_object].X_WO.translation()).norm();
+    m.minor_radius_error_m = t.minor_radius_m - m.true_minor_radius_m;
+    m.major_radius_error_m = t.major_radius_m - m.true_major_radius_m;
+    m.sweep_error_rad = t.sweep_rad - m.true_sweep_rad;
+  }
+  for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+    const WorldPrimitive& wp = world.primitives[pi];
+    if (wp.status == Status::kRejected || used[pi]) continue;
+    if (std::holds_alternative<modeling::TorusSegmentPrimitive>(wp.primitive.shape)) {
+      report.false_tori.push_back(static_cast<int>(pi));
+    }
+  }
+  for (const TorusMatch& m : report.tori) {
+    if (!m.visible) continue;
+    ++report.true_tori_visible;
+    if (m.primitive >= 0) ++report.true_tori_found;
+  }
+}
+
 }  // namespace
 
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
@@ -194,6 +270,7 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
     if (m.primitive >= 0) ++report.true_cylinders_found;
   }
   evaluateSpheresAndBoxes(world, truth, visible_pixels_per_object, params, report);
+  evaluateTori(world, truth, visible_pixels_per_object, params, report);
   return report;
 }
 

@@ -44,10 +44,13 @@ Eigen::Vector3d rpy(const Eigen::Matrix3d& R) {
   return {roll, pitch, yaw};
 }
 
-std::string geometryXml(const Solid& s, bool sdf) {
+std::string geometryXml(const Solid& s, bool sdf, const ExportParams& params) {
   std::ostringstream g;
   g.precision(9);
-  if (s.kind == Solid::Kind::kBox) {
+  if (s.kind == Solid::Kind::kTorus) {
+    const std::string file = torusMeshFile(s.id, params);
+    g << (sdf ? "<mesh><uri>" + file + "</uri></mesh>" : "<mesh filename=\"" + file + "\"/>");
+  } else if (s.kind == Solid::Kind::kBox) {
     g << (sdf ? "<box><size>" : "<box size=\"") << fmt3(s.box_size_m)
       << (sdf ? "</size></box>" : "\"/>");
   } else if (s.kind == Solid::Kind::kSphere) {
@@ -66,7 +69,33 @@ std::vector<Solid> solidsFor(const WorldModel& world, const ExportParams& params
   return worldSolids(world, params.solids);
 }
 
+/// Writes a triangle soup through assimp in `format` ("stlb", "obj", ...), atomically.
+void writeSoup(const TriangleSoup& soup, const std::filesystem::path& path,
+               const std::string& format, const std::string& name);
+
+/// Writes each torus solid's mesh (in its own frame G) beside `path` for the XML exports and
+/// returns the params with the prefix those files are named by.
+ExportParams writeTorusMeshes(const WorldModel& world, const std::filesystem::path& path,
+                              const ExportParams& params) {
+  ExportParams out = params;
+  if (out.torus_mesh_prefix.empty()) out.torus_mesh_prefix = path.stem().string() + ".";
+  for (const Solid& s : solidsFor(world, params)) {
+    if (s.kind != Solid::Kind::kTorus) continue;
+    Solid local = s;
+    local.X_WG = Eigen::Isometry3d::Identity();
+    writeSoup(tessellate({local}, params.cylinder_segments),
+              path.parent_path() / torusMeshFile(s.id, out), "stlb", s.id);
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string torusMeshFile(const std::string& id, const ExportParams& params) {
+  const std::string prefix = params.torus_mesh_prefix.empty() ? xmlName(params.model_name) + "."
+                                                              : params.torus_mesh_prefix;
+  return prefix + xmlName(id) + ".stl";
+}
 
 std::string toUrdf(const WorldModel& world, const ExportParams& params) {
   std::ostringstream out;
@@ -78,9 +107,9 @@ std::string toUrdf(const WorldModel& world, const ExportParams& params) {
     const std::string origin = "<origin xyz=\"" + fmt3(s.X_WG.translation()) + "\" rpy=\"" +
                                fmt3(rpy(s.X_WG.linear())) + "\"/>";
     out << "  <link name=\"" << name << "\">\n"
-        << "    <visual>" << origin << "<geometry>" << geometryXml(s, false)
+        << "    <visual>" << origin << "<geometry>" << geometryXml(s, false, params)
         << "</geometry></visual>\n"
-        << "    <collision>" << origin << "<geometry>" << geometryXml(s, false)
+        << "    <collision>" << origin << "<geometry>" << geometryXml(s, false, params)
         << "</geometry></collision>\n"
         << "  </link>\n"
         << "  <joint name=\"" << name << "_fixed\" type=\"fixed\"><parent link=\"world\"/>"
@@ -98,9 +127,9 @@ std::string toSdf(const WorldModel& world, const ExportParams& params) {
     const std::string name = xmlName(s.id);
     out << "    <link name=\"" << name << "\">\n      <pose>" << fmt3(s.X_WG.translation()) << ' '
         << fmt3(rpy(s.X_WG.linear())) << "</pose>\n"
-        << "      <collision name=\"collision\"><geometry>" << geometryXml(s, true)
+        << "      <collision name=\"collision\"><geometry>" << geometryXml(s, true, params)
         << "</geometry></collision>\n"
-        << "      <visual name=\"visual\"><geometry>" << geometryXml(s, true)
+        << "      <visual name=\"visual\"><geometry>" << geometryXml(s, true, params)
         << "</geometry></visual>\n    </link>\n";
   }
   out << "  </model>\n</sdf>\n";
@@ -111,12 +140,26 @@ std::string toMjcf(const WorldModel& world, const ExportParams& params) {
   std::ostringstream out;
   out.precision(9);
   out << "<mujoco model=\"" << xmlName(params.model_name) << "\">\n"
-      << "  <compiler angle=\"radian\"/>\n  <worldbody>\n";
-  for (const Solid& s : solidsFor(world, params)) {
+      << "  <compiler angle=\"radian\"/>\n";
+  const std::vector<Solid> solids = solidsFor(world, params);
+  bool any_torus = false;
+  for (const Solid& s : solids) {
+    if (s.kind != Solid::Kind::kTorus) continue;
+    if (!any_torus) out << "  <asset>\n";
+    any_torus = true;
+    out << "    <mesh name=\"" << xmlName(s.id) << "\" file=\"" << torusMeshFile(s.id, params)
+        << "\"/>\n";
+  }
+  if (any_torus) out << "  </asset>\n";
+  out << "  <worldbody>\n";
+  for (const Solid& s : solids) {
     const Eigen::Quaterniond q(s.X_WG.linear());
     out << "    <geom name=\"" << xmlName(s.id) << "\" pos=\"" << fmt3(s.X_WG.translation())
         << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << "\" ";
-    if (s.kind == Solid::Kind::kBox) {
+    if (s.kind == Solid::Kind::kTorus) {
+      // MuJoCo collides with a mesh's convex hull: the elbow's hull (its bend filled in).
+      out << "type=\"mesh\" mesh=\"" << xmlName(s.id) << "\"/>\n";
+    } else if (s.kind == Solid::Kind::kBox) {
       out << "type=\"box\" size=\"" << fmt3(0.5 * s.box_size_m) << "\"/>\n";
     } else if (s.kind == Solid::Kind::kSphere) {
       out << "type=\"sphere\" size=\"" << s.radius_m << "\"/>\n";
@@ -130,17 +173,17 @@ std::string toMjcf(const WorldModel& world, const ExportParams& params) {
 
 void exportUrdf(const WorldModel& world, const std::filesystem::path& path,
                 const ExportParams& params) {
-  const std::string text = toUrdf(world, params);
+  const std::string text = toUrdf(world, writeTorusMeshes(world, path, params));
   writeFileAtomically(path, text);
 }
 void exportSdf(const WorldModel& world, const std::filesystem::path& path,
                const ExportParams& params) {
-  const std::string text = toSdf(world, params);
+  const std::string text = toSdf(world, writeTorusMeshes(world, path, params));
   writeFileAtomically(path, text);
 }
 void exportMjcf(const WorldModel& world, const std::filesystem::path& path,
                 const ExportParams& params) {
-  const std::string text = toMjcf(world, params);
+  const std::string text = toMjcf(world, writeTorusMeshes(world, path, params));
   writeFileAtomically(path, text);
 }
 
@@ -194,6 +237,39 @@ TriangleSoup tessellate(const std::vector<Solid>& solids, int cylinder_segments)
           add(at(r, i), at(r + 1, i + 1), at(r + 1, i));
         }
       }
+    } else if (s.kind == Solid::Kind::kTorus) {
+      // The tube: n segments around it, m along the arc (at least as fine as the tube's own
+      // polygon), ends closed by flat caps so the mesh is a closed solid.
+      const int n = cylinder_segments;
+      const int m = std::max(4, static_cast<int>(std::ceil(n * s.sweep_rad / M_PI)));
+      const auto at = [&](int i, int j) { return i * n + (j % n); };
+      for (int i = 0; i <= m; ++i) {
+        const double theta = s.sweep_rad * i / m;
+        for (int j = 0; j < n; ++j) {
+          const double phi = 2.0 * M_PI * j / n;
+          const double rho = s.major_radius_m + s.radius_m * std::cos(phi);
+          soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(rho * std::cos(theta),
+                                                             rho * std::sin(theta),
+                                                             s.radius_m * std::sin(phi)));
+        }
+      }
+      for (int i = 0; i < m; ++i) {
+        for (int j = 0; j < n; ++j) {
+          add(at(i, j), at(i + 1, j), at(i + 1, j + 1));
+          add(at(i, j), at(i + 1, j + 1), at(i, j + 1));
+        }
+      }
+      if (s.sweep_rad < 2.0 * M_PI - 1e-9) {
+        const int c0 = (m + 1) * n, c1 = c0 + 1;
+        soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(s.major_radius_m, 0, 0));
+        soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(s.major_radius_m * std::cos(s.sweep_rad),
+                                                           s.major_radius_m * std::sin(s.sweep_rad),
+                                                           0));
+        for (int j = 0; j < n; ++j) {
+          add(c0, at(0, j), at(0, j + 1));
+          add(c1, at(m, j + 1), at(m, j));
+        }
+      }
     } else {
       const int n = cylinder_segments;
       const double hz = 0.5 * s.length_m;
@@ -241,6 +317,12 @@ void exportMesh(const WorldModel& world, const std::filesystem::path& path,
   ARTISAN_THROW_UNLESS(!soup.triangles.empty(), path.string(),
                        ": the world model has no solids to export");
 
+  writeSoup(soup, path, format, params.model_name);
+}
+
+namespace {
+void writeSoup(const TriangleSoup& soup, const std::filesystem::path& path,
+               const std::string& format, const std::string& name) {
   // One assimp mesh holding the whole soup; assimp's scene owns the raw arrays it is given.
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode();
@@ -251,7 +333,7 @@ void exportMesh(const WorldModel& world, const std::filesystem::path& path,
   scene->mRootNode->mMeshes = new unsigned int[1]{0};
   scene->mRootNode->mNumMeshes = 1;
   aiMesh* mesh = scene->mMeshes[0];
-  mesh->mName = aiString(params.model_name);
+  mesh->mName = aiString(name);
   mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
   mesh->mMaterialIndex = 0;
   mesh->mNumVertices = static_cast<unsigned>(soup.vertices_W.size());
@@ -280,5 +362,6 @@ void exportMesh(const WorldModel& world, const std::filesystem::path& path,
   }
   std::filesystem::rename(tmp, path);
 }
+}  // namespace
 
 }  // namespace artisan::twin

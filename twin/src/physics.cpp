@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "artisan/common/error.h"
+#include "artisan/twin/export.h"
 
 namespace artisan::twin {
 namespace internal {
@@ -36,6 +37,7 @@ struct PhysicsWorld::Impl {
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &configuration};
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;  ///< before shapes: outlives them
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_states;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
@@ -83,6 +85,19 @@ PhysicsWorld buildPhysicsWorld(const WorldModel& world, const PhysicsParams& par
       shape = std::make_unique<btBoxShape>(internal::toBt(Eigen::Vector3d(0.5 * solid.box_size_m)));
     } else if (solid.kind == Solid::Kind::kSphere) {
       shape = std::make_unique<btSphereShape>(static_cast<btScalar>(solid.radius_m));
+    } else if (solid.kind == Solid::Kind::kTorus) {
+      // A static triangle mesh of the elbow in its own frame (the body is never moved).
+      Solid local = solid;
+      local.X_WG = Eigen::Isometry3d::Identity();
+      const TriangleSoup soup = tessellate({local}, 32);
+      auto mesh = std::make_unique<btTriangleMesh>();
+      for (const Eigen::Vector3i& t : soup.triangles) {
+        mesh->addTriangle(internal::toBt(soup.vertices_W[t.x()]),
+                          internal::toBt(soup.vertices_W[t.y()]),
+                          internal::toBt(soup.vertices_W[t.z()]));
+      }
+      shape = std::make_unique<btBvhTriangleMeshShape>(mesh.get(), true);
+      impl->meshes.push_back(std::move(mesh));
     } else {
       shape = std::make_unique<btCylinderShapeZ>(
           internal::toBt(Eigen::Vector3d(solid.radius_m, solid.radius_m, 0.5 * solid.length_m)));

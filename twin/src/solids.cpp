@@ -106,6 +106,34 @@ Solid boxSolid(const std::string& id, const modeling::BoxPrimitive& box,
   return solid;
 }
 
+Solid torusSolid(const modeling::Primitive& primitive, const modeling::TorusSegmentPrimitive& torus,
+                 const SolidParams& params) {
+  const std::string& id = primitive.id;
+  const Eigen::Matrix3d& R = torus.X_FT.linear();
+  ARTISAN_THROW_UNLESS(torus.X_FT.translation().allFinite() && R.allFinite(), "torus segment ", id,
+                       " has a non-finite pose");
+  ARTISAN_THROW_UNLESS(
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6 && R.determinant() > 0,
+      "torus segment ", id, " orientation is not a rotation");
+  ARTISAN_THROW_UNLESS(std::isfinite(torus.minor_radius_m) && torus.minor_radius_m > 0.0 &&
+                           std::isfinite(torus.major_radius_m) &&
+                           torus.major_radius_m > torus.minor_radius_m,
+                       "torus segment ", id, " needs 0 < minor < major radius, got ",
+                       torus.minor_radius_m, ", ", torus.major_radius_m);
+  ARTISAN_THROW_UNLESS(std::isfinite(torus.sweep_rad) && torus.sweep_rad > 0.0 &&
+                           torus.sweep_rad <= 2.0 * M_PI + 1e-9,
+                       "torus segment ", id, " sweep must be in (0, 2 pi], got ", torus.sweep_rad);
+  const double sigma_m = std::isfinite(primitive.sigma_radius_m) ? primitive.sigma_radius_m : 0.0;
+  Solid solid;
+  solid.kind = Solid::Kind::kTorus;
+  solid.id = id;
+  solid.X_WG = torus.X_FT;
+  solid.radius_m = torus.minor_radius_m + params.inflation_m + params.radius_sigma_factor * sigma_m;
+  solid.major_radius_m = torus.major_radius_m;
+  solid.sweep_rad = std::min(torus.sweep_rad, 2.0 * M_PI);
+  return solid;
+}
+
 }  // namespace
 
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params) {
@@ -129,6 +157,9 @@ std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& param
       solids.push_back(sphereSolid(wp.primitive, *sphere, params));
     } else if (const auto* box = std::get_if<modeling::BoxPrimitive>(&wp.primitive.shape)) {
       solids.push_back(boxSolid(wp.primitive.id, *box, params));
+    } else if (const auto* torus =
+                   std::get_if<modeling::TorusSegmentPrimitive>(&wp.primitive.shape)) {
+      solids.push_back(torusSolid(wp.primitive, *torus, params));
     }
   }
   return solids;

@@ -20,6 +20,7 @@ using modeling::PlanePrimitive;
 using modeling::Primitive;
 using modeling::QuadricPrimitive;
 using modeling::SpherePrimitive;
+using modeling::TorusSegmentPrimitive;
 using nlohmann::json;
 
 constexpr const char* kFormat = "artisan-world";
@@ -72,6 +73,15 @@ json toJson(const WorldPrimitive& wp) {
     j["size"] = vec3(box->size_m);
     j["faces"] = box->face_ids;
     j["face_regions"] = box->face_regions;
+  } else if (const auto* torus = std::get_if<TorusSegmentPrimitive>(&p.shape)) {
+    j["type"] = "torus_segment";
+    j["center"] = vec3(torus->X_FT.translation());
+    const Eigen::Quaterniond q(torus->X_FT.linear());
+    j["orientation"] = json::array({q.w(), q.x(), q.y(), q.z()});
+    j["major_radius"] = torus->major_radius_m;
+    j["minor_radius"] = torus->minor_radius_m;
+    j["sweep"] = torus->sweep_rad;
+    j["joins"] = torus->joins;
   } else {
     const auto& quadric = std::get<QuadricPrimitive>(p.shape);
     j["type"] = "quadric";
@@ -262,6 +272,55 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
       }
     }
     p.shape = box;
+  } else if (kind == "torus_segment") {
+    r.onlyKeys(j,
+               {"id", "type", "center", "orientation", "major_radius", "minor_radius", "sweep",
+                "joins", "fit_rms", "points", "status", "sigma", "source"},
+               where);
+    TorusSegmentPrimitive torus;
+    torus.X_FT.translation() = r.vector3(r.field(j, "center", where), where + ".center");
+    const json& o = r.field(j, "orientation", where);
+    if (!o.is_array() || o.size() != 4) {
+      r.fail(where + ".orientation", "expected a quaternion [w, x, y, z], got " + brief(o));
+    }
+    Eigen::Quaterniond q;
+    q.w() = r.number(o[0], where + ".orientation[0]");
+    q.x() = r.number(o[1], where + ".orientation[1]");
+    q.y() = r.number(o[2], where + ".orientation[2]");
+    q.z() = r.number(o[3], where + ".orientation[3]");
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << "expected a unit quaternion, got norm " << q.norm();
+      r.fail(where + ".orientation", msg.str());
+    }
+    torus.X_FT.linear() = q.normalized().toRotationMatrix();
+    for (auto [key, value] :
+         {std::pair{"major_radius", &torus.major_radius_m},
+          std::pair{"minor_radius", &torus.minor_radius_m}, std::pair{"sweep", &torus.sweep_rad}}) {
+      *value = r.number(r.field(j, key, where), where + "." + key);
+      if (*value <= 0) {
+        r.fail(where + "." + key, std::string(key) + " must be > 0, got " + brief(j[key]));
+      }
+    }
+    if (torus.minor_radius_m >= torus.major_radius_m) {
+      r.fail(where + ".minor_radius", "minor_radius must be < major_radius (" +
+                                          brief(j["major_radius"]) + "), got " +
+                                          brief(j["minor_radius"]));
+    }
+    if (torus.sweep_rad > 2.0 * M_PI + 1e-9) {
+      r.fail(where + ".sweep", "sweep must be <= 2 pi, got " + brief(j["sweep"]));
+    }
+    if (auto it = j.find("joins"); it != j.end()) {
+      if (!it->is_array()) r.fail(where + ".joins", "expected an array of cylinder ids");
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        if (!(*it)[i].is_string()) {
+          r.fail(where + ".joins[" + std::to_string(i) + "]",
+                 "expected a primitive id, got " + brief((*it)[i]));
+        }
+        torus.joins.push_back((*it)[i].get<std::string>());
+      }
+    }
+    p.shape = torus;
   } else {
     r.fail(where + ".type", "unknown primitive type '" + kind + "'");
   }

@@ -51,7 +51,8 @@ struct CollisionWorldParams {
 };
 
 /// kPlaneBox: a box, the slab of a plane or a box primitive; kSphere: a sphere primitive.
-enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere };
+/// kTorus: a torus segment primitive, as a triangle BVH.
+enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere, kTorus };
 
 /// One obstacle as built (after inflation), for reports and renders.
 struct ObstacleInfo {
@@ -59,7 +60,7 @@ struct ObstacleInfo {
   ObstacleKind kind = ObstacleKind::kCylinder;
   Eigen::Matrix4d X_WO = Eigen::Matrix4d::Identity();  ///< obstacle frame: centre, axis z_O
   /// Box: full sizes along x_O, y_O, z_O. Cylinder: (radius, radius, length). Sphere and scan
-  /// point: (radius, radius, radius).
+  /// point: (radius, radius, radius). Torus: (major radius, minor radius, sweep in radians).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 

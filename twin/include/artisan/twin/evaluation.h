@@ -52,6 +52,28 @@ struct ShapeMatch {
   double max_abs_size_error_m = 0.0;
 };
 
+/// One true torus segment (scenes::TorusSegment: elbows, and hand wheels as full tori) and
+/// what matched it: a reconstructed torus segment whose centre line's middle point lies within
+/// max(max_center_offset_m, max_center_offset_size_fraction * true major radius) of the true
+/// one's (greedy, nearest first); what matches nothing is a false torus.
+struct TorusMatch {
+  int truth_object = -1;
+  std::string truth_name;
+  scenes::Role role = scenes::Role::kOther;
+  double true_major_radius_m = 0.0;
+  double true_minor_radius_m = 0.0;
+  double true_sweep_rad = 0.0;
+  int visible_pixels = -1;
+  bool visible = true;
+  int primitive = -1;  ///< index into world.primitives, -1 when not found
+  std::string primitive_id;
+  double midpoint_offset_m = 0.0;     ///< between the centre lines' middle points
+  double center_offset_m = 0.0;       ///< between the bend centres (the frames' origins)
+  double minor_radius_error_m = 0.0;  ///< recovered - true
+  double major_radius_error_m = 0.0;
+  double sweep_error_rad = 0.0;
+};
+
 struct CylinderMatch {
   int truth_object = -1;  ///< index into scene.objects
   std::string truth_name;
@@ -79,11 +101,15 @@ struct EvaluationReport {
   std::vector<int> false_boxes;
   int true_spheres_visible = 0, true_spheres_found = 0;
   int true_boxes_visible = 0, true_boxes_found = 0;
+  std::vector<TorusMatch> tori;  ///< one per true torus segment
+  std::vector<int> false_tori;   ///< indices into world.primitives
+  int true_tori_visible = 0, true_tori_found = 0;
 };
 
 /// `visible_pixels_per_object`, when non-empty, has one count per scene object (how many
 /// pixels of the scan's label image hit it) and decides which true cylinders are visible.
-/// The report also scores spheres and boxes (ShapeMatch, same visibility rule).
+/// The report also scores spheres and boxes (ShapeMatch) and torus segments (TorusMatch), same
+/// visibility rule.
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
                                    const std::vector<int>& visible_pixels_per_object = {},
                                    const EvaluationParams& params = {});

@@ -17,6 +17,12 @@ struct ExportParams {
   std::string model_name = "artisan_world";
   /// Segments around a cylinder in mesh exports (>= 8).
   int cylinder_segments = 32;
+  /// Torus segments (elbows) have no native shape in URDF, SDF or MJCF: they are referenced as
+  /// binary STL meshes (in their own frame, tessellated with cylinder_segments) named
+  /// torus_mesh_prefix + id + ".stl", relative to the exported file. exportUrdf, exportSdf and
+  /// exportMjcf write those files beside the exported one, with the prefix "<stem>." when this
+  /// is empty (the to* functions then use "<model_name>.").
+  std::string torus_mesh_prefix;
 };
 
 std::string toUrdf(const WorldModel& world, const ExportParams& params = {});
@@ -29,6 +35,8 @@ void exportSdf(const WorldModel& world, const std::filesystem::path& path,
                const ExportParams& params = {});
 void exportMjcf(const WorldModel& world, const std::filesystem::path& path,
                 const ExportParams& params = {});
+/// The torus-segment mesh file names the URDF/SDF/MJCF exports refer to, per solid id.
+std::string torusMeshFile(const std::string& id, const ExportParams& params);
 /// Format from the extension: .obj .stl .ply .gltf .glb; anything else throws.
 void exportMesh(const WorldModel& world, const std::filesystem::path& path,
                 const ExportParams& params = {});

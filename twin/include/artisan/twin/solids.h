@@ -3,7 +3,8 @@
 /// Solid shapes for the world model's primitives: the one conversion that collision worlds,
 /// physics worlds, exporters and renders all share, so they all describe the same obstacles.
 /// A plane becomes a slab over the minimum-area rectangle enclosing its outline; a cylinder
-/// becomes a capped cylinder over its extent; a sphere a sphere; a box the box itself.
+/// becomes a capped cylinder over its extent; a sphere a sphere; a box the box itself; a torus
+/// segment (an elbow) the torus segment, tessellated where a consumer needs triangles.
 
 #include <Eigen/Geometry>
 #include <string>
@@ -29,22 +30,27 @@ struct SolidParams {
 };
 
 /// A box, capped cylinder or sphere in frame W. Geometry frame G: box centred at G with edges
-/// along G's axes; cylinder centred at G with its axis along z_G; sphere centred at G.
+/// along G's axes; cylinder centred at G with its axis along z_G; sphere centred at G; torus
+/// segment with G = the primitive's frame T (centre line: the arc of major_radius_m in the
+/// x_G-y_G plane from +x_G through sweep_rad about +z_G; tube radius radius_m; open ends).
 struct Solid {
-  enum class Kind { kBox, kCylinder, kSphere };
+  enum class Kind { kBox, kCylinder, kSphere, kTorus };
   Kind kind = Kind::kBox;
   std::string id;  ///< the primitive's id
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
   Eigen::Vector3d box_size_m = Eigen::Vector3d::Zero();  ///< full edge lengths (kBox)
   double radius_m = 0.0;                                 ///< kCylinder, kSphere
   double length_m = 0.0;                                 ///< kCylinder
+  double major_radius_m = 0.0;                           ///< kTorus
+  double sweep_rad = 0.0;                                ///< kTorus
 };
 
 /// The solids of a world model, in primitive order. Quadric patches have no solid form and are
 /// skipped. Throws artisan::Error naming the primitive for geometry no solid can be made of:
 /// non-finite values, a non-unit axis or normal, a cylinder with radius <= 0 or an empty
 /// extent, a plane with fewer than 3 boundary points or a collinear boundary, a sphere with
-/// radius <= 0, a box with a size <= 0 or a non-rotation orientation.
+/// radius <= 0, a box with a size <= 0 or a non-rotation orientation, a torus segment with
+/// radii <= 0, minor >= major, a sweep outside (0, 2 pi] or a non-rotation orientation.
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params = {});
 
 }  // namespace artisan::twin
