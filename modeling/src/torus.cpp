@@ -739,6 +739,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
     decision.a = seed.cylinder->id;
     if (seed.other != nullptr) decision.b = seed.other->id;
     const double minor = ca.radius_m;
+    if (!(minor <= params.max_minor_radius_m)) continue;  // a tank, not a pipe
     const Eigen::Vector3d axis = ca.axis_direction_F.normalized();
     const Eigen::Vector3d d = seed.max_end ? axis : Eigen::Vector3d(-axis);
     const Eigen::Vector3d end =

@@ -75,7 +75,14 @@ struct TorusParams {
   /// ... and leaving it within this angle of the axis, radians. Default 15 degrees.
   double max_end_angle_rad = 0.2617993877991494;
   /// The fitted torus must explain its pixels: RMS along the rays <= this many sigma. > 0.
-  double max_rms_sigma = 3.0;
+  /// With >= min_points pixels the RMS of a right model is sigma (1 +- 0.11); 2 leaves room for
+  /// mixed pixels at the silhouette and rejects a torus bent onto a tank's dished head (IODOX:
+  /// 3 sigma there).
+  double max_rms_sigma = 2.0;
+  /// Elbows are looked for on pipes, not on tanks and vessels: cylinders of a larger radius
+  /// (metres, > 0) seed no torus. Default 0.3 m (a 24 inch pipe's outside radius): IODOX's
+  /// tanks (r 0.5 m) have dished heads whose knuckle a torus fits.
+  double max_minor_radius_m = 0.3;
   /// ... and significantly better than each rival on the same pixels: the likelihood-ratio
   /// statistic n (rms_rival^2 - s^2) / s^2, s = max(rms_torus, sigma), above this. The torus has
   /// two parameters more than a cylinder: under "the rival is as good" the statistic is about
