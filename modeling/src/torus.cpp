@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -515,22 +516,33 @@ Selection selectPixels(const std::vector<Candidate>& candidates, const Eigen::Ve
   return s;
 }
 
-/// How many candidates lie on the tube within its sweep (orthogonal distance <= gate_m): the
-/// cheap score of the seed search.
-std::size_t countOnTube(const std::vector<const Candidate*>& near,
-                        const TorusSegmentPrimitive& torus, double gate_m) {
+/// How many candidates lie on the tube within its sweep (orthogonal distance e <= gate_m), and
+/// the seed search's score: the sum of 1 - (e / gate)^2 over them (an Epanechnikov kernel: a
+/// hypothesis that gathers points loosely, e.g. a larger torus through the bend and the
+/// straight pipe after it, scores below one that they lie on).
+struct TubeScore {
+  std::size_t count = 0;
+  double score = 0.0;
+};
+TubeScore countOnTube(const std::vector<const Candidate*>& near, const TorusSegmentPrimitive& torus,
+                      double gate_m) {
   const Eigen::Isometry3d X_TF = torus.X_FT.inverse();
   const double big_r = torus.major_radius_m, r = torus.minor_radius_m;
   std::size_t n = 0;
+  double score = 0.0;
   for (const Candidate* c : near) {
     const Eigen::Vector3d p = X_TF * c->p_F;
     double theta = std::atan2(p.y(), p.x());
     if (theta < 0) theta += kTwoPi;
     if (theta > torus.sweep_rad) continue;
     const double rho = std::hypot(p.x(), p.y());
-    if (std::abs(std::hypot(rho - big_r, p.z()) - r) <= gate_m) ++n;
+    const double e = std::abs(std::hypot(rho - big_r, p.z()) - r) / gate_m;
+    if (e <= 1.0) {
+      ++n;
+      score += 1.0 - e * e;
+    }
   }
-  return n;
+  return {n, score};
 }
 
 double median(std::vector<double> v) {
@@ -663,33 +675,43 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
   for (const Primitive& p : primitives) {
     if (p.id.rfind("tor-", 0) == 0) next_id = std::max(next_id, std::stoi(p.id.substr(4)) + 1);
   }
-  // The candidates: pixels of no plane's, cylinder's, sphere's or box's region.
-  std::vector<int> claimed;
-  std::vector<const CylinderPrimitive*> cylinders;
+  // The candidates: pixels no plane, cylinder, sphere or box explains. A plane's or a
+  // cylinder's region claims only the pixels its model explains (within the gate): a pipe's
+  // region often takes in part of its bend. Spheres' and boxes' regions claim all theirs.
+  std::map<int, const Primitive*> claimed;
   for (const Primitive& p : primitives) {
     if (std::holds_alternative<QuadricPrimitive>(p.shape)) continue;
-    claimed.push_back(p.region);
+    if (p.region >= 0) claimed[p.region] = &p;
     if (const auto* box = std::get_if<BoxPrimitive>(&p.shape)) {
-      claimed.insert(claimed.end(), box->face_regions.begin(), box->face_regions.end());
+      for (const int r : box->face_regions) claimed[r] = &p;
     }
-    if (const auto* c = std::get_if<CylinderPrimitive>(&p.shape)) cylinders.push_back(c);
   }
-  std::sort(claimed.begin(), claimed.end());
   std::vector<Candidate> candidates;
   for (std::size_t i = 0; i < image.size(); ++i) {
     const float range = image.range_m[i];
     if (!std::isfinite(range)) continue;
-    if (!labels.empty() && labels[i] >= 0 &&
-        std::binary_search(claimed.begin(), claimed.end(), labels[i])) {
-      continue;
-    }
     const Eigen::Vector3d u = image.ray_F[i].cast<double>();
     if (!u.allFinite()) continue;
     double sigma = sigma_m;
     if (!image.sigma_px.empty() && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0) {
       sigma = image.sigma_px[i];
     }
-    candidates.push_back({image.p_FS + static_cast<double>(range) * u, u, range, sigma});
+    const Eigen::Vector3d p_F = image.p_FS + static_cast<double>(range) * u;
+    if (!labels.empty() && labels[i] >= 0) {
+      const auto it = claimed.find(labels[i]);
+      if (it != claimed.end()) {
+        const double gate = params.gate_sigma * sigma;
+        bool explained = true;
+        if (const auto* pl = std::get_if<PlanePrimitive>(&it->second->shape)) {
+          explained = std::abs(pl->normal_F.dot(p_F) - pl->offset_m) <= gate;
+        } else if (const auto* c = std::get_if<CylinderPrimitive>(&it->second->shape)) {
+          const double tc = cylinderRangeWithin(image.p_FS, u, *c);
+          explained = std::isfinite(tc) && std::abs(range - tc) <= gate;
+        }
+        if (explained) continue;
+      }
+    }
+    candidates.push_back({p_F, u, range, sigma});
   }
   const std::vector<PipeJoint> joints = findPipeJoints(primitives);
   const auto byId = [&](const std::string& id) -> const Primitive* {
@@ -791,138 +813,178 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
     }
     if (near.size() < params.min_points) {
       decision.reason = "too few unexplained pixels near the end: " + std::to_string(near.size());
-      if (seed.other != nullptr) decisions.push_back(decision);
+      decisions.push_back(decision);
       continue;
     }
-    // The seed search: the hypothesis with most candidates on its tube.
+    // The seed search: per start offset, the hypothesis with the best score on its tube; each
+    // is fitted and the accepted fit with the lowest RMS is kept.
     const double gate_m = std::max(params.gate_sigma * sigma_m, 0.25 * minor);
-    std::size_t best_count = 0;
-    TorusSegmentPrimitive best;
-    for (const Eigen::Vector3d& b : bends) {
-      for (int k = 0; k < params.search_major_steps; ++k) {
-        const double f = params.min_major_over_minor +
-                         (params.max_major_over_minor - params.min_major_over_minor) * k /
-                             std::max(1, params.search_major_steps - 1);
-        const TorusSegmentPrimitive t = torusFromEnd(end, d, b, f * minor, minor, sweep);
-        const std::size_t count = countOnTube(near, t, gate_m);
-        if (count > best_count) {
-          best_count = count;
-          best = t;
+    std::vector<TubeScore> best_per_back(params.search_start_back_radii + 1);
+    std::vector<TorusSegmentPrimitive> hyp_per_back(best_per_back.size());
+    for (int back = 0; back <= params.search_start_back_radii; ++back) {
+      const Eigen::Vector3d start = end - back * minor * d;
+      for (const Eigen::Vector3d& b : bends) {
+        for (int k = 0; k < params.search_major_steps; ++k) {
+          const double f = params.min_major_over_minor +
+                           (params.max_major_over_minor - params.min_major_over_minor) * k /
+                               std::max(1, params.search_major_steps - 1);
+          const TorusSegmentPrimitive t = torusFromEnd(start, d, b, f * minor, minor, sweep);
+          const TubeScore sc = countOnTube(near, t, gate_m);
+          if (sc.score > best_per_back[back].score) {
+            best_per_back[back] = sc;
+            hyp_per_back[back] = t;
+          }
         }
       }
     }
-    if (best_count < params.min_points) {
+    std::vector<TorusSegmentPrimitive> hyps;
+    std::size_t best_count = 0;
+    for (std::size_t k = 0; k < hyp_per_back.size(); ++k) {
+      best_count = std::max(best_count, best_per_back[k].count);
+      if (best_per_back[k].count >= params.min_points) hyps.push_back(hyp_per_back[k]);
+    }
+    if (hyps.empty()) {
       decision.reason = "no bend: best seed has " + std::to_string(best_count) + " pixels < " +
-                        std::to_string(params.min_points);
-      if (seed.other != nullptr) decisions.push_back(decision);
-      continue;
-    }
-    // The window: the seed, started a margin before the end (the pipe may have grown into
-    // the bend) and a margin beyond.
-    TorusSegmentPrimitive window = best;
-    setArc(window, -params.sweep_margin_rad, sweep + params.sweep_margin_rad);
-    std::vector<Candidate> local;
-    local.reserve(near.size());
-    for (const Candidate* c : near) local.push_back(*c);
-    Selection sel;
-    TorusFitResult fit;
-    fit.reason = "no fit";
-    double fit_sigma = sigma_m;
-    for (int round = 0; round < params.rounds; ++round) {
-      const double min_gate = round == 0 ? params.seed_gate_minor_fraction * minor : 0.0;
-      sel = selectPixels(local, image.p_FS, window, rivals, min_gate, params);
-      if (sel.points.size() < params.min_points) {
-        fit = TorusFitResult{};
-        fit.reason = "too few bend pixels: " + std::to_string(sel.points.size()) + " < " +
-                     std::to_string(params.min_points);
-        break;
-      }
-      fit_sigma = median(sel.sigmas);
-      fit = fitTorus(sel.points, image.p_FS, fit_sigma, window, params);
-      if (!fit.ok && fit.reason.rfind("torus does not explain", 0) != 0) break;
-      const double mid = 0.5 * fit.torus.sweep_rad;
-      const Eigen::Vector3d start_F = window.X_FT * Eigen::Vector3d(window.major_radius_m, 0, 0);
-      const double theta0 = angleAbout(fit.torus, start_F, mid);
-      window = fit.torus;
-      setArc(window, theta0, theta0 + sweep + 2.0 * params.sweep_margin_rad);
-    }
-    decision.points = sel.points.size();
-    decision.rms_m = fit.rms_m;
-    if (!fit.ok) {
-      decision.reason = "fit rejected: " + fit.reason;
+                        std::to_string(params.min_points) + " (of " + std::to_string(near.size()) +
+                        " unexplained near the end)";
       decisions.push_back(decision);
       continue;
     }
-    TorusSegmentPrimitive torus = fit.torus;
-    // It must continue the pipe: the same tube radius, the pipe's axis in the bend plane and
-    // tangent to the centre line at a point near the pipe's end (the pipe's extent may have
-    // grown into the bend: the tangent point, not the end, is where the bend starts).
+    bool any_ok = false;
+    TorusDecision kept;
+    TorusFitResult fit;
+    Selection sel;
     double theta_start = 0.0;
     double t_tangent = 0.0;
-    {
-      const double ratio =
-          std::max(torus.minor_radius_m, minor) / std::min(torus.minor_radius_m, minor);
-      const TangentPoint tp = tangentPoint(torus, ca, end);
-      theta_start = tp.theta;
-      t_tangent = tp.axis_parameter;
-      const double along = (seed.max_end ? 1.0 : -1.0) *
-                           (t_tangent - (seed.max_end ? ca.extent_max_m : ca.extent_min_m));
-      const bool near_end = along <= params.max_end_offset_minor * minor &&
-                            along >= -(torus.major_radius_m + params.max_end_offset_minor * minor);
-      if (ratio > params.max_radius_ratio || tp.offset_m > params.max_end_offset_minor * minor ||
-          tp.tilt_rad > params.max_end_angle_rad || !near_end) {
-        decision.reason = "does not continue " + seed.cylinder->id + ": radius ratio " +
-                          format(ratio) + ", axis offset " + format(tp.offset_m) +
-                          " m, axis tilt " + format(tp.tilt_rad) + " rad, tangent point " +
-                          format(along) + " m beyond the end";
-        decisions.push_back(decision);
+    for (const TorusSegmentPrimitive& best : hyps) {
+      // The window: the seed, started a margin before the end (the pipe may have grown into
+      // the bend) and a margin beyond.
+      TorusSegmentPrimitive window = best;
+      setArc(window, -params.sweep_margin_rad, sweep + params.sweep_margin_rad);
+      std::vector<Candidate> local;
+      local.reserve(near.size());
+      for (const Candidate* c : near) local.push_back(*c);
+      Selection h_sel;
+      TorusFitResult h_fit;
+      h_fit.reason = "no h_fit";
+      double fit_sigma = sigma_m;
+      for (int round = 0; round < params.rounds; ++round) {
+        const double min_gate = round == 0 ? params.seed_gate_minor_fraction * minor : 0.0;
+        h_sel = selectPixels(local, image.p_FS, window, rivals, min_gate, params);
+        if (h_sel.points.size() < params.min_points) {
+          h_fit = TorusFitResult{};
+          h_fit.reason = "too few bend pixels: " + std::to_string(h_sel.points.size()) + " < " +
+                         std::to_string(params.min_points);
+          break;
+        }
+        fit_sigma = median(h_sel.sigmas);
+        h_fit = fitTorus(h_sel.points, image.p_FS, fit_sigma, window, params);
+        if (!h_fit.ok && h_fit.reason.rfind("torus does not explain", 0) != 0) break;
+        const double mid = 0.5 * h_fit.torus.sweep_rad;
+        const Eigen::Vector3d start_F = window.X_FT * Eigen::Vector3d(window.major_radius_m, 0, 0);
+        const double theta0 = angleAbout(h_fit.torus, start_F, mid);
+        double theta1 = theta0 + sweep + 2.0 * params.sweep_margin_rad;
+        if (cb == nullptr && round + 1 < params.rounds) {
+          // A free bend: the next round stops where the pixels leave the arc for the straight
+          // pipe beyond it (no cylinder claims those, and a larger torus would take them in).
+          theta1 = std::min(theta1, bendEndAngle(h_fit.torus, h_sel.points, theta0, theta1, mid) +
+                                        params.end_margin_rad);
+        }
+        window = h_fit.torus;
+        setArc(window, theta0, theta1);
+      }
+      decision.points = h_sel.points.size();
+      decision.rms_m = h_fit.rms_m;
+      if (!h_fit.ok) {
+        decision.reason = "h_fit rejected: " + h_fit.reason;
         continue;
       }
-    }
-    // The rivals on the same pixels.
-    const std::size_t n = sel.points.size();
-    const double ref2 = std::max(fit.rms_m * fit.rms_m, fit_sigma * fit_sigma);
-    const auto gainOver = [&](double rival_rms_m) {
-      return static_cast<double>(n) * (rival_rms_m * rival_rms_m - ref2) / std::max(ref2, 1e-18);
-    };
-    double cyl_sq = 0.0;
-    for (const Eigen::Vector3d& q : sel.points) {
-      const Eigen::Vector3d ray = q - image.p_FS;
-      const double rho = ray.norm();
-      const Eigen::Vector3d u = ray / rho;
-      double best_res = std::numeric_limits<double>::infinity();
-      for (const CylinderPrimitive* c : rivals) {
-        best_res = std::min(
-            best_res,
-            std::abs(rho - alongRayHitRange(image.p_FS, u, c->axis_point_F,
-                                            c->axis_direction_F.normalized(), c->radius_m)));
+      TorusSegmentPrimitive torus = h_fit.torus;
+      // It must continue the pipe: the same tube radius, the pipe's axis in the bend plane and
+      // tangent to the centre line at a point near the pipe's end (the pipe's extent may have
+      // grown into the bend: the tangent point, not the end, is where the bend starts).
+      double h_theta_start = 0.0;
+      double h_t_tangent = 0.0;
+      {
+        const double ratio =
+            std::max(torus.minor_radius_m, minor) / std::min(torus.minor_radius_m, minor);
+        const TangentPoint tp = tangentPoint(torus, ca, end);
+        h_theta_start = tp.theta;
+        h_t_tangent = tp.axis_parameter;
+        const double along = (seed.max_end ? 1.0 : -1.0) *
+                             (h_t_tangent - (seed.max_end ? ca.extent_max_m : ca.extent_min_m));
+        const bool near_end =
+            along <= params.max_end_offset_minor * minor &&
+            along >= -(torus.major_radius_m + params.max_end_offset_minor * minor);
+        if (ratio > params.max_continuation_ratio ||
+            tp.offset_m > params.max_end_offset_minor * minor ||
+            tp.tilt_rad > params.max_end_angle_rad || !near_end) {
+          decision.reason = "does not continue " + seed.cylinder->id + ": radius ratio " +
+                            format(ratio) + ", axis offset " + format(tp.offset_m) +
+                            " m, axis tilt " + format(tp.tilt_rad) + " rad, tangent point " +
+                            format(along) + " m beyond the end";
+          continue;
+        }
       }
-      cyl_sq += best_res * best_res;
+      // The rivals on the same pixels.
+      const std::size_t n = h_sel.points.size();
+      const double ref2 = std::max(h_fit.rms_m * h_fit.rms_m, fit_sigma * fit_sigma);
+      const auto gainOver = [&](double rival_rms_m) {
+        return static_cast<double>(n) * (rival_rms_m * rival_rms_m - ref2) / std::max(ref2, 1e-18);
+      };
+      double cyl_sq = 0.0;
+      for (const Eigen::Vector3d& q : h_sel.points) {
+        const Eigen::Vector3d ray = q - image.p_FS;
+        const double rho = ray.norm();
+        const Eigen::Vector3d u = ray / rho;
+        double best_res = std::numeric_limits<double>::infinity();
+        for (const CylinderPrimitive* c : rivals) {
+          best_res = std::min(
+              best_res,
+              std::abs(rho - alongRayHitRange(image.p_FS, u, c->axis_point_F,
+                                              c->axis_direction_F.normalized(), c->radius_m)));
+        }
+        cyl_sq += best_res * best_res;
+      }
+      decision.gain_over_cylinders = gainOver(std::sqrt(cyl_sq / static_cast<double>(n)));
+      decision.gain_over_plane = gainOver(planeRms(h_sel.points));
+      ExtractionParams relaxed;
+      relaxed.min_cylinder_points = std::min<std::size_t>(relaxed.min_cylinder_points, n);
+      relaxed.min_arc_rad = 0.0;
+      relaxed.min_length_over_radius = 0.0;
+      relaxed.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
+      relaxed.min_radius_m = 1e-6;
+      relaxed.max_radius_m = 1e3;
+      relaxed.sphere.enabled = false;
+      const CylinderFitResult cyl = fitCylinder(h_sel.points, image.p_FS, fit_sigma, relaxed);
+      decision.gain_over_cylinder =
+          cyl.ok ? gainOver(cyl.rms_m) : std::numeric_limits<double>::infinity();
+      const double worst = std::min(
+          {decision.gain_over_cylinders, decision.gain_over_plane, decision.gain_over_cylinder});
+      if (worst < params.min_gain) {
+        decision.reason = "a rival explains the bend as well: gains over the pipes " +
+                          format(decision.gain_over_cylinders) + ", a plane " +
+                          format(decision.gain_over_plane) + ", a cylinder " +
+                          format(decision.gain_over_cylinder) + " (need " +
+                          format(params.min_gain) + ")";
+        continue;
+      }
+      if (!any_ok || h_fit.rms_m < fit.rms_m) {
+        any_ok = true;
+        kept = decision;
+        fit = h_fit;
+        sel = h_sel;
+        theta_start = h_theta_start;
+        t_tangent = h_t_tangent;
+      }
     }
-    decision.gain_over_cylinders = gainOver(std::sqrt(cyl_sq / static_cast<double>(n)));
-    decision.gain_over_plane = gainOver(planeRms(sel.points));
-    ExtractionParams relaxed;
-    relaxed.min_cylinder_points = std::min<std::size_t>(relaxed.min_cylinder_points, n);
-    relaxed.min_arc_rad = 0.0;
-    relaxed.min_length_over_radius = 0.0;
-    relaxed.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
-    relaxed.min_radius_m = 1e-6;
-    relaxed.max_radius_m = 1e3;
-    relaxed.sphere.enabled = false;
-    const CylinderFitResult cyl = fitCylinder(sel.points, image.p_FS, fit_sigma, relaxed);
-    decision.gain_over_cylinder =
-        cyl.ok ? gainOver(cyl.rms_m) : std::numeric_limits<double>::infinity();
-    const double worst = std::min(
-        {decision.gain_over_cylinders, decision.gain_over_plane, decision.gain_over_cylinder});
-    if (worst < params.min_gain) {
-      decision.reason = "a rival explains the bend as well: gains over the pipes " +
-                        format(decision.gain_over_cylinders) + ", a plane " +
-                        format(decision.gain_over_plane) + ", a cylinder " +
-                        format(decision.gain_over_cylinder) + " (need " + format(params.min_gain) +
-                        ")";
+    if (!any_ok) {
       decisions.push_back(decision);
       continue;
     }
+    decision = kept;
+    const std::size_t n = sel.points.size();
+    TorusSegmentPrimitive torus = fit.torus;
     // The arc starts where the pipe stops; it ends where the other pipe starts (an elbow
     // joint) or where its pixels do.
     {

@@ -44,9 +44,11 @@ struct TorusParams {
   double max_radius_ratio = 1.3;
   /// Seeded and fitted major radius over minor radius must lie in [min, max]: a real elbow's
   /// centre line radius is 1-1.5 pipe diameters (2-3 tube radii); a "bend" tighter than the
-  /// tube itself is not a torus. Defaults 1.2 and 8.
+  /// tube itself is not a torus. Butt-welded elbows (ASME B16.9) are short-radius (R = D = 2 r)
+  /// or long-radius (R = 1.5 D = 3 r; all of IODOX's); larger bends are bent pipe, rare in a
+  /// cell, and the testbed's clutter fits R = 5.4 r. Defaults 1.2 and 4.
   double min_major_over_minor = 1.2;
-  double max_major_over_minor = 8.0;
+  double max_major_over_minor = 4.0;
   /// Pixel selection gate on |measured - hit range|: this many sigmas of the pixel's noise in
   /// the refit rounds (3.5, as the cylinders' support refinement: the Gaussian truncation moves
   /// nothing) ...
@@ -58,6 +60,9 @@ struct TorusParams {
   /// (>= 0), so a seed from ends that stopped early still sees the whole bend.
   double sweep_margin_rad = 0.2;
   int rounds = 3;  ///< selection + fit rounds, >= 1
+  /// A free bend's window in the next round ends this far beyond the angle where its pixels
+  /// leave the arc for the straight pipe after it (radians, >= 0).
+  double end_margin_rad = 0.05;
   /// Also look for a bend at every cylinder end that no joint uses (the other pipe is often
   /// not a cylinder of its own: segmentation merges it with the bend into one region that no
   /// quadric explains). The bend's direction about the axis is then searched over
@@ -67,9 +72,17 @@ struct TorusParams {
   /// ... the major radius over search_major_steps from min to max_major_over_minor tube radii
   /// (both searches score the unclaimed pixels within max(gate, r / 4) of the tube), ...
   int search_major_steps = 14;  ///< >= 2
+  /// ... and the bend's start from the pipe's end back along its axis in steps of one tube
+  /// radius up to this many (>= 0): the support refinement grows a pipe by up to 3 radii where
+  /// its bend goes on (SupportRefinementParams: 3 rounds of 1 radius).
+  int search_start_back_radii = 3;
   /// ... and the sweep up to this (radians, (0, 2 pi]): 90 degree elbows and a margin.
   double search_sweep_rad = 1.5707963267948966 + 0.35;
-  /// The fitted torus must continue its pipe: centre line within this many tube radii of the
+  /// The fitted torus must continue its pipe: its tube radius within this ratio of the pipe's
+  /// (>= 1; the fits agree within 2% on 10 cm pipes at 5 m; a false start on a 22 cm clutter
+  /// "cylinder" in IODOX gave 1.29), ...
+  double max_continuation_ratio = 1.15;
+  /// ... its centre line within this many tube radii of the
   /// pipe's end (the pipe's extent may have grown into the bend by a radius) ...
   double max_end_offset_minor = 1.5;  ///< > 0
   /// ... and leaving it within this angle of the axis, radians. Default 15 degrees.
