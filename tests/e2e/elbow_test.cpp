@@ -1,0 +1,88 @@
+// Issue 6's torus segment end to end, through the `artisan` binary as a user runs it: scan
+// tests/e2e/elbow.yaml (two 10 cm pipes joined by a 90 degree elbow of major radius 0.25 m,
+// 5 m away) at 2 cm noise, 16 frames, `artisan model`, `artisan eval --json`: the elbow must be
+// found within the tolerances below, joined to the pipe it continues, and nothing else may
+// pass for a torus.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Tolerances (2 cm noise per frame, 16 frames: 5 mm averaged; ~120 bend pixels). The fit's own
+// 1-sigma on this scan is 1.6 mm (minor radius) and 1.2 cm (centre): about three sigmas (set
+// before measuring). The major radius and the centre are the weak part: seeds 1-3 give -13,
+// -10, -20 mm and 19, 12, 24 mm (the bend's pixels near the pipes are ambiguous between the
+// two), so seed 3's major radius sits on this tolerance.
+constexpr double kMinorRadiusTol_m = 0.006;
+constexpr double kMajorRadiusTol_m = 0.02;
+constexpr double kCentreTol_m = 0.03;
+constexpr double kSweepTol_rad = 0.35;  // 20 degrees: the bend's far end is where the pipe
+                                        // leaves the arc, which departs from it slowly
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(ARTISAN_CLI) + " " + args;
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(Elbow, TorusSegmentFoundAtTwoCentimetreNoise) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("artisan_e2e_elbow_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string scene = std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/elbow.yaml";
+  const std::string d = dir.string();
+  ASSERT_EQ(run("scan " + scene + " --frames 16 --seed 1 --noise 0.02 -o " + d + " >/dev/null"), 0);
+  ASSERT_EQ(run("model " + d + "/frame-*.pcd -o " + d + "/world.json >/dev/null"), 0);
+  ASSERT_EQ(run("eval " + d + "/world.json --truth " + scene + " --labels " + d +
+                "/frame-000-label.pgm --json > " + d + "/eval.json"),
+            0);
+  std::ifstream in(dir / "eval.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  ASSERT_EQ(report.at("tori").size(), 1u);
+  const auto& elbow = report["tori"][0];
+  ASSERT_TRUE(elbow.at("found").get<bool>()) << report.dump(1);
+  const double minor = elbow.at("minor_radius_error_m").get<double>();
+  const double major = elbow.at("major_radius_error_m").get<double>();
+  const double centre = elbow.at("center_offset_m").get<double>();
+  const double sweep = elbow.at("sweep_error_rad").get<double>();
+  std::printf(
+      "elbow: minor radius error %+.1f mm, major radius error %+.1f mm, centre offset %.1f mm, "
+      "sweep error %+.1f deg\n",
+      1000 * minor, 1000 * major, 1000 * centre, sweep * 180 / M_PI);
+  EXPECT_LT(std::abs(minor), kMinorRadiusTol_m);
+  EXPECT_LT(std::abs(major), kMajorRadiusTol_m);
+  EXPECT_LT(centre, kCentreTol_m);
+  EXPECT_LT(std::abs(sweep), kSweepTol_rad);
+  EXPECT_TRUE(report.at("false_tori").empty()) << report["false_tori"].dump();
+  // The elbow names the pipe it continues: the vertical pipe's cylinder.
+  std::ifstream win(dir / "world.json");
+  const nlohmann::json world = nlohmann::json::parse(win);
+  std::string vertical_id;
+  for (const auto& row : report.at("cylinders")) {
+    if (row.at("object") == "pipe-vertical" && row.value("found", false)) {
+      vertical_id = row.at("primitive").get<std::string>();
+    }
+  }
+  for (const auto& p : world.at("primitives")) {
+    if (p.at("type") != "torus_segment") continue;
+    ASSERT_TRUE(p.contains("joins")) << p.dump();
+    if (!vertical_id.empty()) {
+      bool joined = false;
+      for (const auto& id : p["joins"]) joined = joined || id == vertical_id;
+      EXPECT_TRUE(joined) << p.dump() << " does not join " << vertical_id;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
