@@ -1,10 +1,13 @@
 #pragma once
 /// @file
 /// Torus segments: pipe elbows (issue 6). Extraction leaves a bend as two cylinders whose ends
-/// meet at an angle (findPipeJoints reports a kElbow joint); the bend itself is a curved region
-/// that no cylinder or sphere explains. Each elbow joint seeds a torus: bend plane = the plane
-/// of the two axes, minor radius from the two cylinders, major radius and sweep from where the
-/// straight ends stop (the circular arc tangent to both axes through the mean end distance).
+/// meet at an angle (findPipeJoints reports a kElbow joint), or, as often, as one cylinder whose
+/// end runs into a curved region that no cylinder or sphere explains (segmentation merges the
+/// bend with the other pipe, or splits that pipe lengthwise). Each elbow joint and each free
+/// cylinder end seeds a torus: the bend leaves the pipe tangentially, minor radius the pipe's,
+/// bend direction (the joint's plane, or a search about the axis), major radius and start (a
+/// search) scored on the unexplained pixels near the end; seedTorusFromElbow gives the arc
+/// tangent to both axes of a joint.
 /// The pixels of the averaged image whose rays meet the seeded tube within a gate, and that
 /// neither cylinder explains better, are fitted by maximum likelihood along the sensor's rays
 /// (residual = measured range - range where the pixel's ray meets the torus; Huber loss by
