@@ -518,6 +518,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   int n_cylinders = 0;
   int n_quadrics = 0;
   int n_spheres = 0;
+  int n_cones = 0;
   for (std::size_t k = 0; k < quadrics.regions.size(); ++k) {
     const QuadricRegion& region = quadrics.regions[k];
     const std::vector<Eigen::Vector3d>& pts = points[k];
@@ -632,6 +633,35 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       // The paper's estimate comes from the segmented (smoothed) points it merged.
       cyl.cylinder.radius_quadric_m = quadricCylinder(pts, params).radius_m;
     }
+    const std::vector<Eigen::Vector3d>& cone_pts = use_raw ? raw_points[k] : pts;
+    const double cone_sigma_m = use_raw ? region_raw_sigma_m : region_sigma_m;
+    // A cone where the cylinder is accepted (a slight taper it still explains) or rejected
+    // because it does not explain the points (a reducer's taper); kept only when the taper is
+    // significant and physically meaningful (cone.h) and it beats the plane as a cylinder must.
+    const auto tryCone = [&](const CylinderPrimitive& start) {
+      ConeDecision cone =
+          classifyCone(cone_pts, mesh.p_FS, cone_sigma_m, cmp_sigma_m, start, params.cone);
+      if (cone.ok && gainOver(cone.fit.rms_m) < params.min_cylinder_gain) {
+        cone.ok = false;
+        cone.reason = "a plane explains the points as well: cone rms " + format(cone.fit.rms_m) +
+                      " m vs plane rms " + format(plane_rms_cmp) + " m";
+      }
+      return cone;
+    };
+    if (cyl.ok && params.cone.enabled) {
+      if (ConeDecision cone = tryCone(cyl.cylinder); cone.ok) {
+        out.rejected.push_back({label, "cylinder",
+                                "tapered: a cone explains the points significantly better (rms " +
+                                    format(cone.fit.rms_m) + " m vs " +
+                                    format(cone.fit.cylinder_rms_m) + " m)",
+                                pts.size()});
+        cone.primitive.id = "cone-" + std::to_string(++n_cones);
+        cone.primitive.point_count = pts.size();
+        cone.primitive.region = label;
+        out.primitives.push_back(std::move(cone.primitive));
+        continue;
+      }
+    }
     if (cyl.ok) {
       Primitive prim;
       prim.id = "cyl-" + std::to_string(++n_cylinders);
@@ -646,6 +676,21 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       continue;
     }
     out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
+    if (params.cone.enabled && cyl.reason.rfind("cylinder does not explain", 0) == 0) {
+      const CylinderFitResult start =
+          relaxedCylinder(cone_pts, mesh.p_FS, cone_sigma_m, params, &normals[k]);
+      if (start.ok) {
+        if (ConeDecision cone = tryCone(start.cylinder); cone.ok) {
+          cone.primitive.id = "cone-" + std::to_string(++n_cones);
+          cone.primitive.point_count = pts.size();
+          cone.primitive.region = label;
+          out.primitives.push_back(std::move(cone.primitive));
+          continue;
+        } else if (cone.candidate) {
+          out.rejected.push_back({label, "cone", cone.reason, pts.size()});
+        }
+      }
+    }
     if (SphereDecision sphere = classifySphere(use_raw ? raw_points[k] : pts, mesh.p_FS,
                                                use_raw ? region_raw_sigma_m : region_sigma_m,
                                                plane_rms_cmp, cmp_sigma_m, params, &normals[k]);

@@ -222,6 +222,7 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
   int next_quad = 1;
   int next_sphere = 1;
   int next_box = 1;
+  int next_cone = 1;
   for (const std::vector<int>& g : groups) {
     if (g.empty()) continue;
     FusedPrimitive fused;
@@ -286,6 +287,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       fused.primitive.id = "sph-" + std::to_string(next_sphere++);  // not merged across views
     } else if (std::holds_alternative<BoxPrimitive>(fused.primitive.shape)) {
       fused.primitive.id = "box-" + std::to_string(next_box++);  // not merged across views
+    } else if (std::holds_alternative<ConePrimitive>(fused.primitive.shape)) {
+      fused.primitive.id = "cone-" + std::to_string(next_cone++);  // not merged across views
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);
     }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "artisan/modeling/cone.h"
 #include "artisan/modeling/mesh.h"
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/segmentation.h"
@@ -71,11 +72,14 @@ struct ExtractionParams {
   QuadricNormalization normalization = QuadricNormalization::kTaubin;
   /// A non-flat region whose cylinder is rejected is tried as a sphere (modeling/sphere.h).
   SphereParams sphere;
+  /// A curved region's cylinder, accepted or rejected for not explaining the points, is tried
+  /// as a cone (modeling/cone.h) and replaced by it only when the taper is significant.
+  ConeParams cone;
 };
 
 struct RejectedCandidate {
   int region = -1;     ///< quadric region label
-  std::string kind;    ///< "plane", "cylinder", "sphere"
+  std::string kind;    ///< "plane", "cylinder", "sphere", "cone"
   std::string reason;  ///< e.g. "arc too short: 0.31 rad < 0.6 rad"
   std::size_t point_count = 0;
 };

@@ -60,12 +60,38 @@ struct BoxPrimitive {
   std::vector<int> face_regions;
 };
 
+/// A cone frustum (pipe reducer, nozzle; modeling/cone.h): axis through `axis_point_F` along
+/// unit `axis_direction_F`, the axis parameter range [extent_min_m, extent_max_m] covered by the
+/// fitted points (as CylinderPrimitive's), and the radius at each end of that range, linear in
+/// between: radius_min_end_m at extent_min_m, radius_max_end_m at extent_max_m (both >= 0, not
+/// both 0). End radii rather than apex and half-angle: they are what a scan measures and stay
+/// well conditioned as the taper goes to 0 (the apex goes to infinity). It is scenes::Cone
+/// exactly: centre axis_point_F + (extent_min_m + extent_max_m) / 2 axis_direction_F, z_O =
+/// axis_direction_F, radius_bottom_m = radius_min_end_m, radius_top_m = radius_max_end_m,
+/// length_m = extent_max_m - extent_min_m.
+struct ConePrimitive {
+  Eigen::Vector3d axis_point_F = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis_direction_F{0, 0, 1};
+  double radius_min_end_m = 0.0;
+  double radius_max_end_m = 0.0;
+  double extent_min_m = 0.0;
+  double extent_max_m = 0.0;
+  /// The radius at axis parameter t (metres from axis_point_F along axis_direction_F), linear
+  /// through the two end radii (extrapolated beyond the extent; an empty extent: their mean).
+  [[nodiscard]] double radiusAt(double t_m) const {
+    const double length_m = extent_max_m - extent_min_m;
+    if (!(length_m > 0)) return 0.5 * (radius_min_end_m + radius_max_end_m);
+    return radius_min_end_m +
+           (radius_max_end_m - radius_min_end_m) * (t_m - extent_min_m) / length_m;
+  }
+};
+
 using PrimitiveShape = std::variant<PlanePrimitive, CylinderPrimitive, QuadricPrimitive,
-                                    SpherePrimitive, BoxPrimitive>;
+                                    SpherePrimitive, BoxPrimitive, ConePrimitive>;
 
 /// One primitive and the evidence behind it.
 struct Primitive {
-  std::string id;  ///< "pl-1", "cyl-3", "quad-2", "sph-1", "box-1"
+  std::string id;  ///< "pl-1", "cyl-3", "quad-2", "sph-1", "box-1", "cone-1"
   PrimitiveShape shape;
   double fit_rms_m = 0.0;  ///< RMS of the point residuals of the final fit, metres
   std::size_t point_count = 0;
