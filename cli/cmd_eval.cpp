@@ -111,6 +111,33 @@ void runEval(const EvalOptions& o) {
       false_shape_ids.push_back(world.primitives[i].primitive.id);
     out["false_" + kind] = false_shape_ids;
   }
+  // Cones (reducers): radius errors at both true ends, axis angle and offset.
+  {
+    json cone_rows = json::array();
+    for (const auto& m : report.cones) {
+      json row = {{"object", m.truth_name},
+                  {"visible", m.visible},
+                  {"visible_pixels", m.visible_pixels},
+                  {"found", m.primitive >= 0},
+                  {"true_radius_bottom_m", m.true_radius_bottom_m},
+                  {"true_radius_top_m", m.true_radius_top_m},
+                  {"true_length_m", m.true_length_m}};
+      if (m.primitive >= 0) {
+        row["primitive"] = m.primitive_id;
+        row["radius_bottom_error_m"] = m.radius_bottom_error_m;
+        row["radius_top_error_m"] = m.radius_top_error_m;
+        row["axis_angle_error_deg"] = m.axis_angle_error_rad * 180 / M_PI;
+        row["axis_offset_m"] = m.axis_offset_m;
+      }
+      cone_rows.push_back(row);
+    }
+    out["cones"] = cone_rows;
+    out["cones_visible"] = report.true_cones_visible;
+    out["cones_found"] = report.true_cones_found;
+    json false_cone_ids = json::array();
+    for (int i : report.false_cones) false_cone_ids.push_back(world.primitives[i].primitive.id);
+    out["false_cones"] = false_cone_ids;
+  }
 
   if (!o.json_output) {
     // "pixels": how many pixels of the label image the object covers (- without one): a
@@ -161,6 +188,23 @@ void runEval(const EvalOptions& o) {
                 report.true_spheres_found, report.true_spheres_visible,
                 visible.empty() ? "(all, no label image)" : "visible", report.false_spheres.size(),
                 report.true_boxes_found, report.true_boxes_visible, report.false_boxes.size());
+    for (const auto& m : report.cones) {
+      if (!m.visible) continue;
+      const std::string pixels = m.visible_pixels >= 0 ? std::to_string(m.visible_pixels) : "-";
+      if (m.primitive < 0) {
+        std::printf("%-24s %-8s %7s  missed\n", m.truth_name.c_str(), "cone", pixels.c_str());
+        continue;
+      }
+      std::printf(
+          "%-24s %-8s %7s  %s  true r %.2f -> %.2f cm  radius err %+.1f, %+.1f mm  axis %.2f deg  "
+          "off %.1f mm\n",
+          m.truth_name.c_str(), "cone", pixels.c_str(), m.primitive_id.c_str(),
+          100 * m.true_radius_bottom_m, 100 * m.true_radius_top_m, 1000 * m.radius_bottom_error_m,
+          1000 * m.radius_top_error_m, m.axis_angle_error_rad * 180 / M_PI, 1000 * m.axis_offset_m);
+    }
+    std::printf("cones: %d of %d %s found, %zu false\n", report.true_cones_found,
+                report.true_cones_visible, visible.empty() ? "(all, no label image)" : "visible",
+                report.false_cones.size());
   }
 
   if (!o.segmentation.empty()) {

@@ -56,6 +56,11 @@ std::string describe(const modeling::Primitive& p) {
     std::snprintf(buf, sizeof buf, "box %.3f x %.3f x %.3f m  centre (%.3f %.3f %.3f)  %zu faces",
                   b->size_m.x(), b->size_m.y(), b->size_m.z(), c.x(), c.y(), c.z(),
                   b->face_ids.size());
+  } else if (const auto* cn = std::get_if<modeling::ConePrimitive>(&p.shape)) {
+    std::snprintf(buf, sizeof buf, "cone r %.4f -> %.4f m  axis (%.3f %.3f %.3f)  len %.3f m",
+                  cn->radius_min_end_m, cn->radius_max_end_m, cn->axis_direction_F.x(),
+                  cn->axis_direction_F.y(), cn->axis_direction_F.z(),
+                  cn->extent_max_m - cn->extent_min_m);
   } else {
     std::snprintf(buf, sizeof buf, "unclassified quadric");
   }

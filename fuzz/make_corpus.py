@@ -191,6 +191,14 @@ def world_seeds():
              "faces": ["pl-3", "pl-7"], "face_regions": [3, 7], "fit_rms": 0.004,
              "points": 900, "status": "accepted", "source": {"scans": ["a.pcd"], "region": 3}}]},
         indent=1))
+    write("world", "cone.json", json.dumps({
+        "format": "artisan-world", "version": 1, "units": "m",
+        "primitives": [
+            {"id": "cone-1", "type": "cone",
+             "axis": {"point": [5, 0, 1], "direction": [0, 1, 0]}, "extent": [-0.2, 0.2],
+             "radii": [0.15, 0.08], "fit_rms": 0.005, "points": 640, "status": "candidate",
+             "sigma": {"radius": 0.001, "axis_deg": 0.3, "position": 0.002},
+             "source": {"scans": ["a.pcd"], "region": 9}}]}, indent=1))
     write("world", "empty.json", json.dumps({"format": "artisan-world", "version": 1,
                                              "primitives": []}))
 

@@ -34,6 +34,12 @@ void checkPrimitive(const artisan::modeling::Primitive& p) {
     ARTISAN_DEMAND(box->size_m.allFinite() && box->size_m.minCoeff() > 0);
     const Eigen::Matrix3d R = box->X_FB.linear();
     ARTISAN_DEMAND((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+  } else if (const auto* cone = std::get_if<artisan::modeling::ConePrimitive>(&p.shape)) {
+    ARTISAN_DEMAND(cone->axis_point_F.allFinite());
+    ARTISAN_DEMAND(std::abs(cone->axis_direction_F.norm() - 1.0) < 1e-9);
+    ARTISAN_DEMAND(cone->extent_min_m <= cone->extent_max_m);
+    ARTISAN_DEMAND(cone->radius_min_end_m >= 0 && cone->radius_max_end_m >= 0);
+    ARTISAN_DEMAND(cone->radius_min_end_m + cone->radius_max_end_m > 0);
   }
 }
 

@@ -28,7 +28,7 @@ constexpr const char* kSchemaSql = R"sql(
 CREATE TABLE artisan_meta(
   key TEXT PRIMARY KEY NOT NULL,
   value TEXT NOT NULL);
-INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '2');
+INSERT INTO artisan_meta(key, value) VALUES ('format', 'artisan-store'), ('schema_version', '3');
 CREATE TABLE worlds(
   id INTEGER PRIMARY KEY AUTOINCREMENT,
   label TEXT NOT NULL,
@@ -39,7 +39,7 @@ CREATE TABLE primitives(
   world_id INTEGER NOT NULL REFERENCES worlds(id),
   primitive_id TEXT NOT NULL,
   position INTEGER NOT NULL,
-  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box')),
+  type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box', 'cone')),
   status TEXT NOT NULL CHECK (status IN ('candidate', 'accepted', 'rejected')),
   json TEXT NOT NULL,
   PRIMARY KEY (world_id, primitive_id),
@@ -98,7 +98,7 @@ struct Store::Impl {
   Connection db;
   bool read_only = false;
   /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes
-  /// (their primitives table's CHECK lists plane, cylinder and quadric only).
+  /// (their primitives table's CHECK lists plane, cylinder and quadric only), version 2 cones.
   mutable long long schema_version = kSchemaVersion;
 
   const std::string& name() const { return db.name(); }
@@ -227,12 +227,14 @@ std::int64_t Store::importWorld(const twin::WorldModel& world, const std::string
   // What is stored must load back: the same checks as a world file (NaN, empty ids, ...).
   twin::worldFromJsonString(text, s.name() + ": world to import");
   const json document = json::parse(text);
-  if (s.schema_version < 2) {
+  if (s.schema_version < Store::kSchemaVersion) {
     for (const auto& primitive : document.at("primitives")) {
       const std::string type = primitive.at("type").get<std::string>();
-      ARTISAN_THROW_UNLESS(type != "sphere" && type != "box", s.name(),
-                           ": a store of schema version ", s.schema_version, " cannot hold ", type,
-                           " primitives (", primitive.at("id").get<std::string>(),
+      // Version 2 added spheres and boxes, version 3 cones (the CHECK on primitives.type).
+      const int needs = type == "cone" ? 3 : (type == "sphere" || type == "box") ? 2 : 1;
+      ARTISAN_THROW_UNLESS(s.schema_version >= needs, s.name(), ": a store of schema version ",
+                           s.schema_version, " cannot hold ", type, " primitives (",
+                           primitive.at("id").get<std::string>(),
                            "): import the world into a new store");
     }
   }

@@ -173,6 +173,46 @@ TEST(Store, SpheresAndBoxesRoundTripAndTakeDecisions) {
   EXPECT_EQ(old.loadWorld(id).primitives.size(), 2u);
 }
 
+// Cones (issue 6) round-trip through the store; a schema version 2 store refuses them.
+TEST(Store, ConesRoundTripAndOldStoresRefuseThem) {
+  const fs::path dir = scratchDir("cones");
+  Store s = Store::open(dir / "cell.db", OpenMode::kCreateIfMissing);
+  twin::WorldModel world;
+  twin::WorldPrimitive cone;
+  cone.primitive.id = "cone-1";
+  modeling::ConePrimitive c;
+  c.axis_point_F = Eigen::Vector3d(5, 0, 1);
+  c.axis_direction_F = Eigen::Vector3d(0, 1, 0);
+  c.extent_min_m = -0.2;
+  c.extent_max_m = 0.2;
+  c.radius_min_end_m = 0.15;
+  c.radius_max_end_m = 0.08;
+  cone.primitive.shape = c;
+  world.primitives.push_back(cone);
+  const std::int64_t id = s.importWorld(world, "cones", "mem");
+  s.recordDecision(id, "cone-1", twin::Status::kAccepted, "reducer on the drawing", "ann");
+  const twin::WorldModel back = s.loadWorld(id);
+  ASSERT_EQ(back.primitives.size(), 1u);
+  const auto& cb = std::get<modeling::ConePrimitive>(back.primitives[0].primitive.shape);
+  EXPECT_EQ(cb.radius_min_end_m, 0.15);
+  EXPECT_EQ(cb.radius_max_end_m, 0.08);
+  EXPECT_EQ(back.primitives[0].status, twin::Status::kAccepted);
+  {
+    RawDb raw(dir / "cell.db");
+    raw.exec("UPDATE artisan_meta SET value = '2' WHERE key = 'schema_version'");
+  }
+  Store old = Store::open(dir / "cell.db", OpenMode::kReadWrite);
+  try {
+    old.importWorld(world, "cones", "mem");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "a store of schema version 2 cannot hold cone primitives (cone-1)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // Pipe joints go through the store with the world and survive decisions.
 TEST(Store, PipeJointsSurviveTheStoreAndDecisions) {
   const fs::path dir = scratchDir("joints");
@@ -203,7 +243,7 @@ TEST(Store, NewStoreHasTheVersionedSchema) {
   { Store::open(file, OpenMode::kCreateIfMissing); }
   RawDb raw(file);
   EXPECT_EQ(raw.rows("SELECT key, value FROM artisan_meta ORDER BY key"),
-            "format|artisan-store\nschema_version|2\n");
+            "format|artisan-store\nschema_version|3\n");
   EXPECT_EQ(raw.rows("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE "
                      "'sqlite_%' ORDER BY name"),
             "artisan_meta\ndecisions\nprimitives\nworlds\n");
@@ -443,8 +483,8 @@ TEST(Store, CorruptOrForeignFilesGiveOneLineErrorsNamingTheFile) {
        storeWith("UPDATE artisan_meta SET value = 'photos' WHERE key = 'format'"),
        "not an Artisan store (format is 'photos', expected 'artisan-store')"},
       {"newer schema", "newer.db",
-       storeWith("UPDATE artisan_meta SET value = '3' WHERE key = 'schema_version'"),
-       "schema version 3 is newer than this artisan reads (2)"},
+       storeWith("UPDATE artisan_meta SET value = '4' WHERE key = 'schema_version'"),
+       "schema version 4 is newer than this artisan reads (3)"},
       {"garbled schema version", "garbled.db",
        storeWith("UPDATE artisan_meta SET value = '1.5' WHERE key = 'schema_version'"),
        "unknown schema version '1.5'"},

@@ -3,6 +3,7 @@
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
@@ -27,6 +28,31 @@ namespace {
 
 // Below this a capsule's segment is treated as a point (a sphere), metres.
 constexpr double kPointSegment_m = 1e-9;
+
+// Rim polygon sides of a frustum's polytope: circumscribed, it lies at most r (1/cos(pi/n) - 1)
+// outside the true surface (0.5% of the radius at 32).
+constexpr int kFrustumSegments = 32;
+
+/// A frustum solid as an fcl::Convex in G: the circumscribed rim polygons, their side quads
+/// and the two caps, faces counter-clockwise seen from outside.
+std::shared_ptr<fcl::Convexd> frustumConvex(const Solid& solid) {
+  const int n = kFrustumSegments;
+  auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
+  for (const Eigen::Vector3d& v : frustumVertices_G(solid, n, true)) vertices->push_back(v);
+  auto faces = std::make_shared<std::vector<int>>();
+  int num_faces = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    faces->insert(faces->end(), {4, 2 * i, 2 * j, 2 * j + 1, 2 * i + 1});
+    ++num_faces;
+  }
+  faces->push_back(n);  // bottom cap, seen from -z
+  for (int i = n - 1; i >= 0; --i) faces->push_back(2 * i);
+  faces->push_back(n);  // top cap, seen from +z
+  for (int i = 0; i < n; ++i) faces->push_back(2 * i + 1);
+  num_faces += 2;
+  return std::make_shared<fcl::Convexd>(vertices, num_faces, faces);
+}
 
 // Index + 1 of the obstacle is kept in the FCL object's user data; query objects have none.
 void* tagOf(std::size_t index) {
@@ -225,6 +251,14 @@ CollisionWorld buildCollisionWorld(const WorldModel& world, const CollisionWorld
       ObstacleInfo info{solid.id, ObstacleKind::kSphere, X_WO,
                         Eigen::Vector3d::Constant(solid.radius_m)};
       impl.add(std::move(info), std::make_shared<fcl::Sphered>(solid.radius_m));
+    } else if (solid.kind == Solid::Kind::kFrustum) {
+      // fcl::Cone models only a full cone (apex included); a frustum is a convex polytope
+      // circumscribing it (kFrustumSegments-gon rims), so collisions are never missed.
+      ObstacleInfo info{solid.id,
+                        ObstacleKind::kFrustum,
+                        X_WO,
+                        {solid.radius_m, solid.radius_top_m, solid.length_m}};
+      impl.add(std::move(info), internal::frustumConvex(solid));
     } else {
       ObstacleInfo info{solid.id, ObstacleKind::kPlaneBox, X_WO, solid.box_size_m};
       impl.add(std::move(info), std::make_shared<fcl::Boxd>(solid.box_size_m));

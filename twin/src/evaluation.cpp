@@ -106,6 +106,90 @@ void evaluateSpheresAndBoxes(const WorldModel& world, const scenes::Scene& truth
   }
 }
 
+/// Cones: the cylinders' greedy rule on the axis and the mid-extent point (evaluation.h).
+void evaluateCones(const WorldModel& world, const scenes::Scene& truth,
+                   const std::vector<int>& visible_pixels, const EvaluationParams& params,
+                   EvaluationReport& report) {
+  struct Pair {
+    std::size_t slot;
+    int primitive;
+    double offset_m, angle_rad;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t oi = 0; oi < truth.objects.size(); ++oi) {
+    const scenes::Object& object = truth.objects[oi];
+    const auto* cone = std::get_if<scenes::Cone>(&object.shape);
+    if (cone == nullptr) continue;
+    ConeMatch m;
+    m.truth_object = static_cast<int>(oi);
+    m.truth_name = object.name;
+    m.role = object.role;
+    m.true_radius_bottom_m = cone->radius_bottom_m;
+    m.true_radius_top_m = cone->radius_top_m;
+    m.true_length_m = cone->length_m;
+    if (!visible_pixels.empty()) {
+      m.visible_pixels = visible_pixels[oi];
+      m.visible = m.visible_pixels >= params.min_visible_pixels;
+    }
+    const std::size_t slot = report.cones.size();
+    report.cones.push_back(m);
+    const Eigen::Vector3d c_W = object.X_WO.translation();
+    const Eigen::Vector3d d_W = object.X_WO.linear().col(2);
+    const double tolerance_m =
+        std::max(params.max_axis_offset_m, params.max_axis_offset_radius_fraction *
+                                               std::max(cone->radius_bottom_m, cone->radius_top_m));
+    for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+      if (world.primitives[pi].status == Status::kRejected) continue;
+      const auto* rec = std::get_if<modeling::ConePrimitive>(&world.primitives[pi].primitive.shape);
+      if (rec == nullptr) continue;
+      const Eigen::Vector3d dir = rec->axis_direction_F.normalized();
+      const double angle = std::acos(std::clamp(std::abs(dir.dot(d_W)), 0.0, 1.0));
+      if (angle > params.max_axis_angle_rad) continue;
+      const Eigen::Vector3d mid =
+          rec->axis_point_F + dir * (0.5 * (rec->extent_min_m + rec->extent_max_m));
+      const double along = (mid - c_W).dot(d_W);
+      if (std::abs(along) > 0.5 * cone->length_m + tolerance_m) continue;
+      const double offset = ((mid - c_W) - along * d_W).norm();
+      if (offset > tolerance_m) continue;
+      pairs.push_back({slot, static_cast<int>(pi), offset, angle});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(),
+            [](const Pair& a, const Pair& b) { return a.offset_m < b.offset_m; });
+  std::vector<bool> used(world.primitives.size(), false);
+  for (const Pair& p : pairs) {
+    ConeMatch& m = report.cones[p.slot];
+    if (m.primitive >= 0 || used[p.primitive]) continue;
+    used[p.primitive] = true;
+    const auto& rec =
+        std::get<modeling::ConePrimitive>(world.primitives[p.primitive].primitive.shape);
+    const scenes::Object& object = truth.objects[m.truth_object];
+    const Eigen::Vector3d c_W = object.X_WO.translation();
+    const Eigen::Vector3d d_W = object.X_WO.linear().col(2);
+    const Eigen::Vector3d dir = rec.axis_direction_F.normalized();
+    const auto radiusAtTrueEnd = [&](double z_O) {
+      return rec.radiusAt((c_W + z_O * d_W - rec.axis_point_F).dot(dir));
+    };
+    m.primitive = p.primitive;
+    m.primitive_id = world.primitives[p.primitive].primitive.id;
+    m.radius_bottom_error_m = radiusAtTrueEnd(-0.5 * m.true_length_m) - m.true_radius_bottom_m;
+    m.radius_top_error_m = radiusAtTrueEnd(0.5 * m.true_length_m) - m.true_radius_top_m;
+    m.axis_angle_error_rad = p.angle_rad;
+    m.axis_offset_m = p.offset_m;
+  }
+  for (std::size_t pi = 0; pi < world.primitives.size(); ++pi) {
+    if (world.primitives[pi].status == Status::kRejected || used[pi]) continue;
+    if (std::holds_alternative<modeling::ConePrimitive>(world.primitives[pi].primitive.shape)) {
+      report.false_cones.push_back(static_cast<int>(pi));
+    }
+  }
+  for (const ConeMatch& m : report.cones) {
+    if (!m.visible) continue;
+    ++report.true_cones_visible;
+    if (m.primitive >= 0) ++report.true_cones_found;
+  }
+}
+
 }  // namespace
 
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
@@ -194,6 +278,7 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
     if (m.primitive >= 0) ++report.true_cylinders_found;
   }
   evaluateSpheresAndBoxes(world, truth, visible_pixels_per_object, params, report);
+  evaluateCones(world, truth, visible_pixels_per_object, params, report);
   return report;
 }
 

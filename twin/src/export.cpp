@@ -53,6 +53,15 @@ std::string geometryXml(const Solid& s, bool sdf) {
   } else if (s.kind == Solid::Kind::kSphere) {
     g << (sdf ? "<sphere><radius>" : "<sphere radius=\"") << s.radius_m
       << (sdf ? "</radius></sphere>" : "\"/>");
+  } else if (s.kind == Solid::Kind::kFrustum) {
+    // URDF and SDF 1.6 have no frustum and no inline mesh: the enclosing cylinder (the larger
+    // rim's radius), conservative for collision; the .mesh and MJCF exports keep the taper.
+    const double r = std::max(s.radius_m, s.radius_top_m);
+    if (sdf) {
+      g << "<cylinder><radius>" << r << "</radius><length>" << s.length_m << "</length></cylinder>";
+    } else {
+      g << "<cylinder radius=\"" << r << "\" length=\"" << s.length_m << "\"/>";
+    }
   } else if (sdf) {
     g << "<cylinder><radius>" << s.radius_m << "</radius><length>" << s.length_m
       << "</length></cylinder>";
@@ -110,9 +119,27 @@ std::string toSdf(const WorldModel& world, const ExportParams& params) {
 std::string toMjcf(const WorldModel& world, const ExportParams& params) {
   std::ostringstream out;
   out.precision(9);
+  const std::vector<Solid> solids = solidsFor(world, params);
   out << "<mujoco model=\"" << xmlName(params.model_name) << "\">\n"
-      << "  <compiler angle=\"radian\"/>\n  <worldbody>\n";
-  for (const Solid& s : solidsFor(world, params)) {
+      << "  <compiler angle=\"radian\"/>\n";
+  // MuJoCo has no frustum: each is a mesh asset of its rim vertices (MuJoCo collides with a
+  // mesh's convex hull, which for these points is the frustum's inscribed polytope).
+  bool any_frustum = false;
+  for (const Solid& s : solids) {
+    if (s.kind != Solid::Kind::kFrustum) continue;
+    if (!any_frustum) out << "  <asset>\n";
+    any_frustum = true;
+    out << "    <mesh name=\"" << xmlName(s.id) << "_frustum\" vertex=\"";
+    bool first = true;
+    for (const Eigen::Vector3d& v : frustumVertices_G(s, params.cylinder_segments, false)) {
+      out << (first ? "" : "  ") << fmt3(v);
+      first = false;
+    }
+    out << "\"/>\n";
+  }
+  if (any_frustum) out << "  </asset>\n";
+  out << "  <worldbody>\n";
+  for (const Solid& s : solids) {
     const Eigen::Quaterniond q(s.X_WG.linear());
     out << "    <geom name=\"" << xmlName(s.id) << "\" pos=\"" << fmt3(s.X_WG.translation())
         << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << "\" ";
@@ -120,6 +147,8 @@ std::string toMjcf(const WorldModel& world, const ExportParams& params) {
       out << "type=\"box\" size=\"" << fmt3(0.5 * s.box_size_m) << "\"/>\n";
     } else if (s.kind == Solid::Kind::kSphere) {
       out << "type=\"sphere\" size=\"" << s.radius_m << "\"/>\n";
+    } else if (s.kind == Solid::Kind::kFrustum) {
+      out << "type=\"mesh\" mesh=\"" << xmlName(s.id) << "_frustum\"/>\n";
     } else {
       out << "type=\"cylinder\" size=\"" << s.radius_m << ' ' << 0.5 * s.length_m << "\"/>\n";
     }
@@ -168,6 +197,21 @@ TriangleSoup tessellate(const std::vector<Solid>& solids, int cylinder_segments)
       for (const auto& f : faces) {
         add(f[0], f[1], f[2]);
         add(f[0], f[2], f[3]);
+      }
+    } else if (s.kind == Solid::Kind::kFrustum) {
+      // Rims as for a cylinder (vertex 2i bottom, 2i + 1 top), closed by two cap fans.
+      const int n = cylinder_segments;
+      for (const Eigen::Vector3d& v : frustumVertices_G(s, n, false)) {
+        soup.vertices_W.push_back(s.X_WG * v);
+      }
+      soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(0, 0, -0.5 * s.length_m));  // 2n
+      soup.vertices_W.push_back(s.X_WG * Eigen::Vector3d(0, 0, 0.5 * s.length_m));   // 2n+1
+      for (int i = 0; i < n; ++i) {
+        const int j = (i + 1) % n;
+        add(2 * i, 2 * j, 2 * j + 1);
+        add(2 * i, 2 * j + 1, 2 * i + 1);
+        add(2 * n, 2 * j, 2 * i);
+        add(2 * n + 1, 2 * i + 1, 2 * j + 1);
       }
     } else if (s.kind == Solid::Kind::kSphere) {
       // A UV sphere: n segments around z, n / 2 rings, poles shared.

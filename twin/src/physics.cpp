@@ -83,6 +83,17 @@ PhysicsWorld buildPhysicsWorld(const WorldModel& world, const PhysicsParams& par
       shape = std::make_unique<btBoxShape>(internal::toBt(Eigen::Vector3d(0.5 * solid.box_size_m)));
     } else if (solid.kind == Solid::Kind::kSphere) {
       shape = std::make_unique<btSphereShape>(static_cast<btScalar>(solid.radius_m));
+    } else if (solid.kind == Solid::Kind::kFrustum) {
+      // Bullet has no frustum (btConeShape is a full cone): the convex hull of 32-gon rims
+      // circumscribing it, the collision world's polytope. A hull's margin lies outside its
+      // points: set to 0 so the surface is the polytope's.
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const Eigen::Vector3d& v : frustumVertices_G(solid, 32, true)) {
+        hull->addPoint(internal::toBt(v), false);
+      }
+      hull->recalcLocalAabb();
+      hull->setMargin(0);
+      shape = std::move(hull);
     } else {
       shape = std::make_unique<btCylinderShapeZ>(
           internal::toBt(Eigen::Vector3d(solid.radius_m, solid.radius_m, 0.5 * solid.length_m)));

@@ -286,6 +286,9 @@ Eigen::Vector3d worldPrimitiveColor(const WorldPrimitive& primitive) {
   if (std::holds_alternative<modeling::BoxPrimitive>(primitive.primitive.shape)) {
     return accepted ? Eigen::Vector3d(0.25, 0.62, 0.35) : Eigen::Vector3d(0.58, 0.84, 0.62);
   }
+  if (std::holds_alternative<modeling::ConePrimitive>(primitive.primitive.shape)) {
+    return accepted ? Eigen::Vector3d(0.80, 0.30, 0.55) : Eigen::Vector3d(0.93, 0.66, 0.80);
+  }
   return {0.6, 0.6, 0.6};
 }
 

@@ -106,7 +106,60 @@ Solid boxSolid(const std::string& id, const modeling::BoxPrimitive& box,
   return solid;
 }
 
+Solid coneSolid(const modeling::Primitive& primitive, const modeling::ConePrimitive& cone,
+                const SolidParams& params) {
+  const std::string& id = primitive.id;
+  const Eigen::Vector3d& d_W = cone.axis_direction_F;
+  ARTISAN_THROW_UNLESS(cone.axis_point_F.allFinite() && d_W.allFinite(), "cone ", id,
+                       " has a non-finite axis");
+  ARTISAN_THROW_UNLESS(std::abs(d_W.norm() - 1.0) < kUnitTol, "cone ", id,
+                       " axis direction is not unit (norm ", d_W.norm(), ")");
+  ARTISAN_THROW_UNLESS(std::isfinite(cone.radius_min_end_m) && cone.radius_min_end_m >= 0.0 &&
+                           std::isfinite(cone.radius_max_end_m) && cone.radius_max_end_m >= 0.0 &&
+                           cone.radius_min_end_m + cone.radius_max_end_m > 0.0,
+                       "cone ", id, " end radii must be >= 0 and not both 0, got ",
+                       cone.radius_min_end_m, ", ", cone.radius_max_end_m);
+  ARTISAN_THROW_UNLESS(std::isfinite(cone.extent_min_m) && std::isfinite(cone.extent_max_m) &&
+                           cone.extent_max_m > cone.extent_min_m,
+                       "cone ", id, " has an empty extent [", cone.extent_min_m, ", ",
+                       cone.extent_max_m, "]");
+  const double sigma_m = std::isfinite(primitive.sigma_radius_m) ? primitive.sigma_radius_m : 0.0;
+  const double grow_m = params.inflation_m + params.radius_sigma_factor * sigma_m;
+  Solid solid;
+  solid.kind = Solid::Kind::kFrustum;
+  solid.id = id;
+  // Both rims grow by the margin (a frustum grown by a margin everywhere would also move its
+  // rims along the axis; the length grows by the margin at each end instead, as a cylinder's).
+  solid.radius_m = cone.radius_min_end_m + grow_m;
+  solid.radius_top_m = cone.radius_max_end_m + grow_m;
+  solid.length_m = cone.extent_max_m - cone.extent_min_m + 2.0 * params.inflation_m;
+  solid.X_WG.linear() = internal::frameWithZ(d_W);
+  solid.X_WG.translation() =
+      cone.axis_point_F + 0.5 * (cone.extent_min_m + cone.extent_max_m) * d_W;
+  return solid;
+}
+
 }  // namespace
+
+std::vector<Eigen::Vector3d> frustumVertices_G(const Solid& solid, int segments,
+                                               bool circumscribed) {
+  ARTISAN_THROW_UNLESS(solid.kind == Solid::Kind::kFrustum, "frustumVertices_G: solid ", solid.id,
+                       " is not a frustum");
+  ARTISAN_THROW_UNLESS(segments >= 3, "frustumVertices_G: segments must be >= 3, got ", segments);
+  const double scale = circumscribed ? 1.0 / std::cos(M_PI / segments) : 1.0;
+  const double hz = 0.5 * solid.length_m;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(2 * static_cast<std::size_t>(segments));
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * M_PI * i / segments;
+    const Eigen::Vector2d c(std::cos(a), std::sin(a));
+    const Eigen::Vector2d bottom = scale * solid.radius_m * c;
+    const Eigen::Vector2d top = scale * solid.radius_top_m * c;
+    out.emplace_back(bottom.x(), bottom.y(), -hz);
+    out.emplace_back(top.x(), top.y(), hz);
+  }
+  return out;
+}
 
 std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& params) {
   ARTISAN_THROW_UNLESS(std::isfinite(params.plane_thickness_m) && params.plane_thickness_m > 0,
@@ -129,6 +182,8 @@ std::vector<Solid> worldSolids(const WorldModel& world, const SolidParams& param
       solids.push_back(sphereSolid(wp.primitive, *sphere, params));
     } else if (const auto* box = std::get_if<modeling::BoxPrimitive>(&wp.primitive.shape)) {
       solids.push_back(boxSolid(wp.primitive.id, *box, params));
+    } else if (const auto* cone = std::get_if<modeling::ConePrimitive>(&wp.primitive.shape)) {
+      solids.push_back(coneSolid(wp.primitive, *cone, params));
     }
   }
   return solids;

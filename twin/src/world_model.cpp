@@ -15,6 +15,7 @@ namespace artisan::twin {
 namespace {
 
 using modeling::BoxPrimitive;
+using modeling::ConePrimitive;
 using modeling::CylinderPrimitive;
 using modeling::PlanePrimitive;
 using modeling::Primitive;
@@ -72,6 +73,11 @@ json toJson(const WorldPrimitive& wp) {
     j["size"] = vec3(box->size_m);
     j["faces"] = box->face_ids;
     j["face_regions"] = box->face_regions;
+  } else if (const auto* cone = std::get_if<ConePrimitive>(&p.shape)) {
+    j["type"] = "cone";
+    j["axis"] = {{"point", vec3(cone->axis_point_F)}, {"direction", vec3(cone->axis_direction_F)}};
+    j["extent"] = json::array({cone->extent_min_m, cone->extent_max_m});
+    j["radii"] = json::array({cone->radius_min_end_m, cone->radius_max_end_m});
   } else {
     const auto& quadric = std::get<QuadricPrimitive>(p.shape);
     j["type"] = "quadric";
@@ -262,6 +268,39 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
       }
     }
     p.shape = box;
+  } else if (kind == "cone") {
+    r.onlyKeys(
+        j,
+        {"id", "type", "axis", "extent", "radii", "fit_rms", "points", "status", "sigma", "source"},
+        where);
+    ConePrimitive cone;
+    const json& axis = r.field(j, "axis", where);
+    cone.axis_point_F = r.vector3(r.field(axis, "point", where + ".axis"), where + ".axis.point");
+    cone.axis_direction_F =
+        r.unitVector(r.field(axis, "direction", where + ".axis"), where + ".axis.direction");
+    const json& extent = r.field(j, "extent", where);
+    if (!extent.is_array() || extent.size() != 2) {
+      r.fail(where + ".extent", "expected [t0, t1], got " + brief(extent));
+    }
+    cone.extent_min_m = r.number(extent[0], where + ".extent[0]");
+    cone.extent_max_m = r.number(extent[1], where + ".extent[1]");
+    if (cone.extent_max_m < cone.extent_min_m) r.fail(where + ".extent", "t1 < t0");
+    const json& radii = r.field(j, "radii", where);
+    if (!radii.is_array() || radii.size() != 2) {
+      r.fail(where + ".radii", "expected [radius at t0, radius at t1], got " + brief(radii));
+    }
+    cone.radius_min_end_m = r.number(radii[0], where + ".radii[0]");
+    cone.radius_max_end_m = r.number(radii[1], where + ".radii[1]");
+    for (int e = 0; e < 2; ++e) {
+      if ((e == 0 ? cone.radius_min_end_m : cone.radius_max_end_m) < 0) {
+        r.fail(where + ".radii[" + std::to_string(e) + "]",
+               "radius must be >= 0, got " + brief(radii[e]));
+      }
+    }
+    if (cone.radius_min_end_m + cone.radius_max_end_m <= 0) {
+      r.fail(where + ".radii", "the end radii must not both be 0");
+    }
+    p.shape = cone;
   } else {
     r.fail(where + ".type", "unknown primitive type '" + kind + "'");
   }

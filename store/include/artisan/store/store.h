@@ -5,9 +5,9 @@
 ///
 /// A store is a single SQLite 3 database file. Its schema (version Store::kSchemaVersion):
 ///
-///  - `artisan_meta(key, value)`: `format` = "artisan-store", `schema_version` = "2" (version 2
-///    adds the sphere and box primitive types; version 1 stores are read and take decisions, but
-///    refuse to import worlds with spheres or boxes).
+///  - `artisan_meta(key, value)`: `format` = "artisan-store", `schema_version` = "3" (version 2
+///    adds the sphere and box primitive types, version 3 the cone; older stores are read and
+///    take decisions, but refuse to import worlds with types their schema does not allow).
 ///  - `worlds(id, label, imported_at, source, world_json)`: one row per imported world model.
 ///    `id` is never reused; `imported_at` is UTC ISO-8601 with milliseconds
 ///    ("2024-05-01T12:34:56.789Z"); `source` is where the world came from (a file path, or any
@@ -98,7 +98,7 @@ struct Decision {
 class Store {
  public:
   /// The schema version this build writes and the newest it reads.
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
   /// The value of `format` in `artisan_meta`.
   static constexpr const char* kFormat = "artisan-store";
 

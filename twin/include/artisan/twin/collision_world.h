@@ -50,8 +50,9 @@ struct CollisionWorldParams {
   double plane_thickness_m = 0.05;
 };
 
-/// kPlaneBox: a box, the slab of a plane or a box primitive; kSphere: a sphere primitive.
-enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere };
+/// kPlaneBox: a box, the slab of a plane or a box primitive; kSphere: a sphere primitive;
+/// kFrustum: a cone primitive (a convex polytope circumscribing the frustum).
+enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere, kFrustum };
 
 /// One obstacle as built (after inflation), for reports and renders.
 struct ObstacleInfo {
@@ -59,7 +60,8 @@ struct ObstacleInfo {
   ObstacleKind kind = ObstacleKind::kCylinder;
   Eigen::Matrix4d X_WO = Eigen::Matrix4d::Identity();  ///< obstacle frame: centre, axis z_O
   /// Box: full sizes along x_O, y_O, z_O. Cylinder: (radius, radius, length). Sphere and scan
-  /// point: (radius, radius, radius).
+  /// point: (radius, radius, radius). Frustum: (radius at -length/2, radius at +length/2,
+  /// length).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 

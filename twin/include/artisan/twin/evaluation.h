@@ -9,7 +9,9 @@
 /// extent, lies within max(`max_axis_offset_m`, `max_axis_offset_radius_fraction` * r_true) of
 /// the true axis line, and the middle lies within the true cylinder's length (plus that same
 /// tolerance). Reconstructed cylinders that match nothing are false cylinders. Spheres and boxes
-/// are matched by centre distance to true spheres and boxes (EvaluationParams).
+/// are matched by centre distance to true spheres and boxes (EvaluationParams). Cones
+/// (scenes::Cone, reducers) are matched to reconstructed cones by the cylinders' rule, with the
+/// true cone's larger radius in the offset tolerance; what matches nothing is a false cone.
 
 #include <string>
 #include <vector>
@@ -68,6 +70,26 @@ struct CylinderMatch {
   double axis_offset_m = 0.0;
 };
 
+/// One true cone frustum and what matched it.
+struct ConeMatch {
+  int truth_object = -1;  ///< index into scene.objects
+  std::string truth_name;
+  scenes::Role role = scenes::Role::kOther;
+  double true_radius_bottom_m = 0.0;  ///< at z_O = -length/2
+  double true_radius_top_m = 0.0;     ///< at z_O = +length/2
+  double true_length_m = 0.0;
+  int visible_pixels = -1;  ///< -1 when unknown
+  bool visible = true;
+  int primitive = -1;  ///< index into world.primitives, -1 when not found
+  std::string primitive_id;
+  /// Recovered - true radius at the true bottom and top end planes: the recovered cone's
+  /// radius (linear along its axis) where the true end centres project onto its axis.
+  double radius_bottom_error_m = 0.0;
+  double radius_top_error_m = 0.0;
+  double axis_angle_error_rad = 0.0;
+  double axis_offset_m = 0.0;  ///< of the recovered mid-extent point from the true axis line
+};
+
 struct EvaluationReport {
   std::vector<CylinderMatch> cylinders;  ///< one per true cylinder
   std::vector<int> false_cylinders;      ///< indices into world.primitives
@@ -79,6 +101,9 @@ struct EvaluationReport {
   std::vector<int> false_boxes;
   int true_spheres_visible = 0, true_spheres_found = 0;
   int true_boxes_visible = 0, true_boxes_found = 0;
+  std::vector<ConeMatch> cones;  ///< one per true cone
+  std::vector<int> false_cones;  ///< indices into world.primitives
+  int true_cones_visible = 0, true_cones_found = 0;
 };
 
 /// `visible_pixels_per_object`, when non-empty, has one count per scene object (how many
