@@ -145,6 +145,31 @@ ConeFitResult failFit(std::string reason) {
   return r;
 }
 
+/// The lack-of-fit statistic of ConeParams::max_lack_of_fit for one binning (column `col` of
+/// residual_t_angle: 1 axial, 2 angular) into `bins` equal bins over its range.
+double lackOfFit(const std::vector<Eigen::Vector3d>& r, int col, int bins, double s_m) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& v : r) {
+    lo = std::min(lo, v(col));
+    hi = std::max(hi, v(col));
+  }
+  if (!(hi > lo)) return 0.0;
+  std::vector<double> sum(bins, 0.0), count(bins, 0.0);
+  for (const auto& v : r) {
+    const int b = std::min(bins - 1, static_cast<int>((v(col) - lo) / (hi - lo) * bins));
+    sum[b] += v(0);
+    count[b] += 1.0;
+  }
+  double chi2 = 0.0;
+  int used = 0;
+  for (int b = 0; b < bins; ++b) {
+    if (count[b] < 3) continue;
+    chi2 += sum[b] * sum[b] / count[b] / (s_m * s_m);
+    ++used;
+  }
+  return used > 0 ? chi2 / used : 0.0;
+}
+
 }  // namespace
 
 double coneHitRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
@@ -326,12 +351,20 @@ ConeFitResult fitCone(const std::vector<Eigen::Vector3d>& points, const Eigen::V
       const Eigen::Vector3d d = p - cone.point;
       angles.push_back(std::atan2(d.dot(e2), d.dot(e1)));
     }
+    const std::vector<double> point_angles = angles;
     std::sort(angles.begin(), angles.end());
     double max_gap = angles.front() + 2 * std::numbers::pi - angles.back();
     for (std::size_t i = 1; i < angles.size(); ++i) {
       max_gap = std::max(max_gap, angles[i] - angles[i - 1]);
     }
     out.arc_rad = 2 * std::numbers::pi - max_gap;
+    out.residual_t_angle.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double res =
+          functor.residual(cone.axis, cone.point, cone.radius_m, cone.slope, points[i]);
+      out.residual_t_angle.emplace_back(res, (points[i] - cone.point).dot(cone.axis) - t_mid,
+                                        point_angles[i]);
+    }
   }
 
   const double r_small = std::min(out.cone.radius_min_end_m, out.cone.radius_max_end_m);
@@ -401,6 +434,7 @@ ConeDecision classifyCone(const std::vector<Eigen::Vector3d>& points, const Eige
   const double n = static_cast<double>(points.size());
   const double ref2 = std::max({fit.rms_m * fit.rms_m, cmp_sigma_m * cmp_sigma_m, 1e-18});
   const double gain = n * (fit.cylinder_rms_m * fit.cylinder_rms_m - fit.rms_m * fit.rms_m) / ref2;
+  out.gain = gain;
   const double change_m = std::abs(fit.cone.radius_max_end_m - fit.cone.radius_min_end_m);
   if (gain < params.min_gain) {
     out.reason = "taper not significant: cone rms " + format(fit.rms_m) + " m vs cylinder rms " +
@@ -418,6 +452,17 @@ ConeDecision classifyCone(const std::vector<Eigen::Vector3d>& points, const Eige
     out.reason = "taper too small to be a reducer: radius change " + format(change_m) + " m < " +
                  format(params.min_radius_change_m) + " m";
     return out;
+  }
+  {
+    // Against the region's noise, not the cone's own RMS: a misfit must not excuse itself.
+    const double s_m = std::max(cmp_sigma_m, 1e-9);
+    const double lof = std::max(lackOfFit(fit.residual_t_angle, 1, 8, s_m),
+                                lackOfFit(fit.residual_t_angle, 2, 8, s_m));
+    if (!(lof <= params.max_lack_of_fit)) {
+      out.reason = "cone leaves structure in its residuals: lack of fit " + format(lof) + " > " +
+                   format(params.max_lack_of_fit) + " per bin";
+      return out;
+    }
   }
   if (fit.half_angle_rad < params.min_half_angle_rad) {
     out.reason = "taper too small to be a reducer: half-angle " + format(fit.half_angle_rad) +

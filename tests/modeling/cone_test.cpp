@@ -307,6 +307,7 @@ TEST(ClassifyCone, NoFalseConesOn200RandomCylinders) {
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     ExtractionParams ex;
     int cylinders = 0, false_cones = 0, lr_significant = 0;
+    double max_gain = 0.0;
     for (int k = 0; k < kTrials; ++k) {
       const double r = 0.035 + 0.095 * uni(rng);
       const Frustum f = randomFrustum(rng, r, r, 0.5 + 1.5 * uni(rng));
@@ -317,12 +318,13 @@ TEST(ClassifyCone, NoFalseConesOn200RandomCylinders) {
       const ConeDecision d =
           classifyCone(pts, Eigen::Vector3d::Zero(), sigma_m, sigma_m, cyl.cylinder, ex.cone);
       if (d.ok) ++false_cones;
-      if (d.fit.ok && d.reason.find("gain") == std::string::npos) ++lr_significant;
+      if (d.fit.ok && d.gain >= ex.cone.min_gain) ++lr_significant;
+      max_gain = std::max(max_gain, d.gain);
     }
     std::printf(
         "classifyCone at %.1f mm: %d of %d random cylinders fitted, %d false cones, %d passed "
-        "the likelihood-ratio test\n",
-        1e3 * sigma_m, cylinders, kTrials, false_cones, lr_significant);
+        "the likelihood-ratio test (largest statistic %.1f)\n",
+        1e3 * sigma_m, cylinders, kTrials, false_cones, lr_significant, max_gain);
     EXPECT_GE(cylinders, kTrials * 9 / 10) << "sigma " << sigma_m;
     EXPECT_EQ(false_cones, 0) << "sigma " << sigma_m;
   }

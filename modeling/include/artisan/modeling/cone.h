@@ -41,9 +41,11 @@ struct ConeParams {
   std::size_t min_points = 40;  ///< fewer points: no cone (>= 7)
   /// Likelihood-ratio test of the taper (1 extra parameter over the cylinder): the residual
   /// reduction n (rms_cyl^2 - rms_cone^2) / s^2, s = max(rms_cone, region noise), must exceed
-  /// this. Under "it is a cylinder" it is chi-square with 1 degree of freedom: 30 is a false
-  /// alarm probability of 4e-8 per region (the significance of min_cylinder_gain). > 0.
-  double min_gain = 30.0;
+  /// this. Under "it is a cylinder" it is chi-square with 1 degree of freedom: 15 is a false
+  /// alarm probability of 1e-4 per region, before the Wald and physical tests below, which a
+  /// pipe must fail too. Lower than min_cylinder_gain (30) because a one-sided view of a cone
+  /// is nearly a tilted cylinder: the e2e reducer (144 points at 5 mm) scores 20. > 0.
+  double min_gain = 15.0;
   /// Wald test: |radius change over the extent| / its 1-sigma must be at least this. > 0.
   /// Default 5 (two-sided 6e-7): the covariance is the Gauss-Newton one, close but not exact.
   double min_taper_sigma = 5.0;
@@ -63,6 +65,12 @@ struct ConeParams {
   double min_arc_rad = 0.6;
   /// The refined cone must explain the points: RMS along the rays <= this many sigma. > 0.
   double max_rms_sigma = 3.0;
+  /// ... and leave no structure: the points are binned along the axis (8 bins) and around it
+  /// (8 bins); in each binning, sum n_b mean_b^2 / s^2 over the bins (s = the region's noise,
+  /// not the cone's RMS), chi-square with ~8 degrees of freedom for a right model, divided by the
+  /// bins, must be at most this. Default 4 (chi-square(8) > 32: p ~ 1e-4). A pipe with its reducer
+  /// in one region, fitted by one cone, fails it. > 0.
+  double max_lack_of_fit = 4.0;
   double huber_sigma = 2.0;  ///< Huber threshold, in sigma, > 0
   int max_iterations = 100;  ///< LM iterations per reweighting round, >= 1
   /// The iterations run on at most this many points (an even subsample); 0 = all.
@@ -91,6 +99,9 @@ struct ConeFitResult {
   double sigma_radius_change_m = 0.0;  ///< 1-sigma of radius_max_end - radius_min_end
   double sigma_axis_rad = 0.0;         ///< sqrt of the tilt block's trace
   double sigma_position_m = 0.0;       ///< sqrt of the axis offset block's trace
+  /// Per point: along-ray residual (m), axis parameter (m from the final axis point) and angle
+  /// about the axis (rad), for the lack-of-fit test.
+  std::vector<Eigen::Vector3d> residual_t_angle;
 };
 
 /// Along-ray ML fit of a cone to `points_F` seen from p_FS, from a cylinder (its slope is
@@ -109,6 +120,7 @@ struct ConeDecision {
   bool candidate = false;
   std::string reason;
   ConeFitResult fit;
+  double gain = 0.0;    ///< the likelihood-ratio statistic of the taper (0 when no fit)
   Primitive primitive;  ///< shape, fit_rms_m, sigmas (id, region, point_count: the caller's)
 };
 ConeDecision classifyCone(const std::vector<Eigen::Vector3d>& points_F, const Eigen::Vector3d& p_FS,
