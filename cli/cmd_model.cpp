@@ -35,6 +35,7 @@ struct ModelOptions {
   bool json = false;
   bool timings = false;
   bool refine_poses = false;
+  bool no_cones = false;
   double sigma_m = 0.0;
 };
 
@@ -72,6 +73,7 @@ void runModel(const ModelOptions& o) {
   frames.reserve(o.scans.size());
   for (const std::string& path : o.scans) frames.push_back(readPcd(path));
   modeling::ReconstructionParams params;
+  params.extraction.cone.enabled = !o.no_cones;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -259,6 +261,9 @@ void addModelCommand(CLI::App& app) {
   cmd->add_flag("--refine-poses", options->refine_poses,
                 "Several poses: register each view onto the first (point-to-plane ICP) before "
                 "fusing, for poses known only approximately; prints each correction");
+  cmd->add_flag("--no-cones", options->no_cones,
+                "Do not try tapered cylinders as cones (reducers): every curved region's "
+                "cylinder is kept as fitted (for comparisons)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }
