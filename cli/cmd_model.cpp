@@ -36,6 +36,7 @@ struct ModelOptions {
   bool timings = false;
   bool refine_poses = false;
   bool no_tori = false;
+  bool no_cones = false;
   double sigma_m = 0.0;
 };
 
@@ -64,6 +65,11 @@ std::string describe(const modeling::Primitive& p) {
         t->minor_radius_m, t->major_radius_m, t->sweep_rad * 180.0 / M_PI, c.x(), c.y(), c.z(),
         t->joins.empty() ? "" : "  joins ", t->joins.empty() ? "" : t->joins.front().c_str(),
         t->joins.size() < 2 ? "" : (" " + t->joins[1]).c_str());
+  } else if (const auto* cn = std::get_if<modeling::ConePrimitive>(&p.shape)) {
+    std::snprintf(buf, sizeof buf, "cone r %.4f -> %.4f m  axis (%.3f %.3f %.3f)  len %.3f m",
+                  cn->radius_min_end_m, cn->radius_max_end_m, cn->axis_direction_F.x(),
+                  cn->axis_direction_F.y(), cn->axis_direction_F.z(),
+                  cn->extent_max_m - cn->extent_min_m);
   } else {
     std::snprintf(buf, sizeof buf, "unclassified quadric");
   }
@@ -75,6 +81,7 @@ void runModel(const ModelOptions& o) {
   frames.reserve(o.scans.size());
   for (const std::string& path : o.scans) frames.push_back(readPcd(path));
   modeling::ReconstructionParams params;
+  params.extraction.cone.enabled = !o.no_cones;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -285,6 +292,9 @@ void addModelCommand(CLI::App& app) {
   cmd->add_flag("--refine-poses", options->refine_poses,
                 "Several poses: register each view onto the first (point-to-plane ICP) before "
                 "fusing, for poses known only approximately; prints each correction");
+  cmd->add_flag("--no-cones", options->no_cones,
+                "Do not try tapered cylinders as cones (reducers): every curved region's "
+                "cylinder is kept as fitted (for comparisons)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -200,6 +200,14 @@ def world_seeds():
              "fit_rms": 0.005, "points": 144, "status": "candidate",
              "sigma": {"radius": 0.001, "axis_deg": 0.5, "position": 0.003},
              "source": {"scans": ["a.pcd"], "region": -1}}]}, indent=1))
+    write("world", "cone.json", json.dumps({
+        "format": "artisan-world", "version": 1, "units": "m",
+        "primitives": [
+            {"id": "cone-1", "type": "cone",
+             "axis": {"point": [5, 0, 1], "direction": [0, 1, 0]}, "extent": [-0.2, 0.2],
+             "radii": [0.15, 0.08], "fit_rms": 0.005, "points": 640, "status": "candidate",
+             "sigma": {"radius": 0.001, "axis_deg": 0.3, "position": 0.002},
+             "source": {"scans": ["a.pcd"], "region": 9}}]}, indent=1))
     write("world", "empty.json", json.dumps({"format": "artisan-world", "version": 1,
                                              "primitives": []}))
 

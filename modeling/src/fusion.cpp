@@ -179,6 +179,7 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
   int next_box = 1;
   int next_torus = 1;
   std::vector<int> torus_views;  // per fused torus (in order): the view it came from
+  int next_cone = 1;
   for (const std::vector<int>& g : groups) {
     if (g.empty()) continue;
     FusedPrimitive fused;
@@ -246,6 +247,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
     } else if (std::holds_alternative<TorusSegmentPrimitive>(fused.primitive.shape)) {
       fused.primitive.id = "tor-" + std::to_string(next_torus++);  // not merged across views
       torus_views.push_back(refs[best].view);
+    } else if (std::holds_alternative<ConePrimitive>(fused.primitive.shape)) {
+      fused.primitive.id = "cone-" + std::to_string(next_cone++);  // not merged across views
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);
     }

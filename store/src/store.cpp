@@ -40,7 +40,7 @@ CREATE TABLE primitives(
   primitive_id TEXT NOT NULL,
   position INTEGER NOT NULL,
   type TEXT NOT NULL CHECK (type IN ('plane', 'cylinder', 'quadric', 'sphere', 'box',
-                                    'torus_segment')),
+                                    'torus_segment', 'cone')),
   status TEXT NOT NULL CHECK (status IN ('candidate', 'accepted', 'rejected')),
   json TEXT NOT NULL,
   PRIMARY KEY (world_id, primitive_id),
@@ -98,9 +98,9 @@ struct Store::Impl {
   StoreOptions options;
   Connection db;
   bool read_only = false;
-  /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes,
-  /// version 2 stores no torus segments
-  /// (their primitives table's CHECK lists plane, cylinder and quadric only).
+  /// The file's schema version (checkSchema). Version 1 stores cannot hold spheres and boxes
+  /// (their primitives table's CHECK lists plane, cylinder and quadric only), version 2 stores
+  /// torus segments and cones.
   mutable long long schema_version = kSchemaVersion;
 
   const std::string& name() const { return db.name(); }
@@ -229,21 +229,17 @@ std::int64_t Store::importWorld(const twin::WorldModel& world, const std::string
   // What is stored must load back: the same checks as a world file (NaN, empty ids, ...).
   twin::worldFromJsonString(text, s.name() + ": world to import");
   const json document = json::parse(text);
-  if (s.schema_version < 3) {
+  if (s.schema_version < Store::kSchemaVersion) {
     for (const auto& primitive : document.at("primitives")) {
       const std::string type = primitive.at("type").get<std::string>();
-      ARTISAN_THROW_UNLESS(type != "torus_segment", s.name(), ": a store of schema version ",
+      // Version 2 added spheres and boxes, version 3 torus segments and cones (the CHECK on
+      // primitives.type).
+      const int needs = (type == "cone" || type == "torus_segment") ? 3
+                        : (type == "sphere" || type == "box")       ? 2
+                                                                    : 1;
+      ARTISAN_THROW_UNLESS(s.schema_version >= needs, s.name(), ": a store of schema version ",
                            s.schema_version, " cannot hold ", type, " primitives (",
                            primitive.at("id").get<std::string>(),
-                           "): import the world into a new store");
-    }
-  }
-  if (s.schema_version < 2) {
-    for (const auto& primitive : document.at("primitives")) {
-      const std::string type = primitive.at("type").get<std::string>();
-      ARTISAN_THROW_UNLESS(type != "sphere" && type != "box", s.name(),
-                           ": a store of schema version ", s.schema_version, " cannot hold ", type,
-                           " primitives (", primitive.at("id").get<std::string>(),
                            "): import the world into a new store");
     }
   }

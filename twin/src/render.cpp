@@ -289,6 +289,9 @@ Eigen::Vector3d worldPrimitiveColor(const WorldPrimitive& primitive) {
   if (std::holds_alternative<modeling::TorusSegmentPrimitive>(primitive.primitive.shape)) {
     return accepted ? Eigen::Vector3d(0.85, 0.45, 0.15) : Eigen::Vector3d(0.95, 0.72, 0.55);
   }
+  if (std::holds_alternative<modeling::ConePrimitive>(primitive.primitive.shape)) {
+    return accepted ? Eigen::Vector3d(0.80, 0.30, 0.55) : Eigen::Vector3d(0.93, 0.66, 0.80);
+  }
   return {0.6, 0.6, 0.6};
 }
 

@@ -6,9 +6,10 @@
 /// A store is a single SQLite 3 database file. Its schema (version Store::kSchemaVersion):
 ///
 ///  - `artisan_meta(key, value)`: `format` = "artisan-store", `schema_version` = "3" (version 2
-///    adds the sphere and box primitive types, version 3 the torus_segment type; older stores
-///    are read and take decisions, but refuse to import worlds with types their primitives
-///    table's CHECK does not list: spheres and boxes into version 1, torus segments into 1-2).
+///    adds the sphere and box primitive types, version 3 the torus_segment and cone types; older
+///    stores are read and take decisions, but refuse to import worlds with types their
+///    primitives table's CHECK does not list: spheres and boxes into version 1, torus segments
+///    and cones into 1-2).
 ///  - `worlds(id, label, imported_at, source, world_json)`: one row per imported world model.
 ///    `id` is never reused; `imported_at` is UTC ISO-8601 with milliseconds
 ///    ("2024-05-01T12:34:56.789Z"); `source` is where the world came from (a file path, or any

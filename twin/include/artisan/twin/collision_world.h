@@ -51,8 +51,9 @@ struct CollisionWorldParams {
 };
 
 /// kPlaneBox: a box, the slab of a plane or a box primitive; kSphere: a sphere primitive.
-/// kTorus: a torus segment primitive, as a triangle BVH.
-enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere, kTorus };
+/// kTorus: a torus segment primitive, as a triangle BVH; kFrustum: a cone primitive (a convex
+/// polytope circumscribing the frustum).
+enum class ObstacleKind { kCylinder, kPlaneBox, kScanPoint, kSphere, kTorus, kFrustum };
 
 /// One obstacle as built (after inflation), for reports and renders.
 struct ObstacleInfo {
@@ -61,6 +62,7 @@ struct ObstacleInfo {
   Eigen::Matrix4d X_WO = Eigen::Matrix4d::Identity();  ///< obstacle frame: centre, axis z_O
   /// Box: full sizes along x_O, y_O, z_O. Cylinder: (radius, radius, length). Sphere and scan
   /// point: (radius, radius, radius). Torus: (major radius, minor radius, sweep in radians).
+  /// Frustum: (radius at -length/2, radius at +length/2, length).
   Eigen::Vector3d size_m = Eigen::Vector3d::Zero();
 };
 
