@@ -11,22 +11,13 @@
 
 #include "artisan/common/error.h"
 #include "artisan/modeling/extraction.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 namespace {
 
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
-
-Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& a) {
-  const Eigen::Vector3d t =
-      std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return a.cross(t).normalized();
-}
+using detail::anyPerpendicular;
+using detail::format;
 
 /// x = [alpha beta s t radius slope] about axis a0 through c0 with perpendicular basis e1, e2:
 /// axis = normalize(a0 + alpha e1 + beta e2), point = c0 + s e1 + t e2, radius at the point's

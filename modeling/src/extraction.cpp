@@ -14,24 +14,16 @@
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/mesh.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 
 namespace {
 
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
+using detail::format;
 
 /// Any unit vector perpendicular to `a`.
-Eigen::Vector3d perpendicular(const Eigen::Vector3d& a) {
-  const Eigen::Vector3d t =
-      std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return a.cross(t).normalized();
-}
+Eigen::Vector3d perpendicular(const Eigen::Vector3d& a) { return detail::anyPerpendicular(a); }
 
 struct CylinderModel {
   Eigen::Vector3d point;

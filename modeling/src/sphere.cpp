@@ -12,16 +12,12 @@
 #include "artisan/common/error.h"
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/moments.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 namespace {
 
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
+using detail::format;
 
 /// x = [cx cy cz radius]; residuals = sqrt(w_i) (rho_i - rho_hit_i) (metres).
 struct SphereFunctor {

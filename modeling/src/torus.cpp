@@ -14,9 +14,12 @@
 #include "artisan/modeling/connectivity.h"
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/uncertainty.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 namespace {
+
+using detail::format;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Samples of the ray over the torus' bounding sphere: the step is (2 (R + r)) / 32, a fifth of
@@ -24,13 +27,6 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kRaySamples = 32;
 /// Illinois iterations stop when the bracket is below this, metres.
 constexpr double kRootTol_m = 1e-10;
-
-std::string format(double v) {
-  std::ostringstream s;
-  s.precision(3);
-  s << v;
-  return s.str();
-}
 
 /// The arc angle of p_T clamped to [0, sweep] (the nearer end outside it).
 double clampedAngle(const Eigen::Vector3d& p_T, double sweep) {

@@ -8,15 +8,12 @@
 #include <unsupported/Eigen/NumericalDiff>
 
 #include "artisan/common/error.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 namespace {
 
-Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& a) {
-  const Eigen::Vector3d t =
-      std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  return a.cross(t).normalized();
-}
+using detail::anyPerpendicular;
 
 /// x = [alpha beta s t radius] about axis a0 through c0 with perpendicular basis e1, e2.
 struct Basis {

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_chain.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,25 +29,11 @@ constexpr double kAxisAngleTol_deg = 3.0;
 constexpr double kAxisOffsetTol_m = 0.01;
 constexpr double kPipeRadiusTol_m = 0.005;
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(ARTISAN_CLI) + " " + args;
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(Cones, ReducerBetweenTwoPipesFoundAtTwoCentimetreNoise) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_e2e_cones_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const std::string scene = std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/cones.yaml";
-  const std::string d = dir.string();
-  ASSERT_EQ(run("scan " + scene + " --frames 16 --seed 1 --noise 0.02 -o " + d + " >/dev/null"), 0);
-  ASSERT_EQ(run("model " + d + "/frame-*.pcd -o " + d + "/world.json >/dev/null"), 0);
-  ASSERT_EQ(run("eval " + d + "/world.json --truth " + scene + " --labels " + d +
-                "/frame-000-label.pgm --json > " + d + "/eval.json"),
-            0);
-  std::ifstream in(dir / "eval.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  artisan::e2e::ChainRun chain;
+  artisan::e2e::scanModelEval("cones.yaml", "cones", "--frames 16 --seed 1 --noise 0.02", chain);
+  ASSERT_FALSE(chain.eval.is_null());
+  const nlohmann::json& report = chain.eval;
   ASSERT_EQ(report.at("cones").size(), 1u);
   const auto& cone = report["cones"][0];
   ASSERT_TRUE(cone.at("found").get<bool>()) << report.dump(1);
@@ -69,7 +57,6 @@ TEST(Cones, ReducerBetweenTwoPipesFoundAtTwoCentimetreNoise) {
     EXPECT_LT(std::abs(pipe.at("radius_error_m").get<double>()), kPipeRadiusTol_m) << pipe.dump();
   }
   EXPECT_TRUE(report.at("false_cylinders").empty()) << report["false_cylinders"].dump();
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_chain.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -29,25 +31,12 @@ constexpr double kCentreTol_m = 0.03;
 constexpr double kSweepTol_rad = 0.35;  // 20 degrees: the bend's far end is where the pipe
                                         // leaves the arc, which departs from it slowly
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(ARTISAN_CLI) + " " + args;
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(Elbow, TorusSegmentFoundAtTwoCentimetreNoise) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_e2e_elbow_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const std::string scene = std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/elbow.yaml";
-  const std::string d = dir.string();
-  ASSERT_EQ(run("scan " + scene + " --frames 16 --seed 1 --noise 0.02 -o " + d + " >/dev/null"), 0);
-  ASSERT_EQ(run("model " + d + "/frame-*.pcd -o " + d + "/world.json >/dev/null"), 0);
-  ASSERT_EQ(run("eval " + d + "/world.json --truth " + scene + " --labels " + d +
-                "/frame-000-label.pgm --json > " + d + "/eval.json"),
-            0);
-  std::ifstream in(dir / "eval.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  artisan::e2e::ChainRun chain;
+  artisan::e2e::scanModelEval("elbow.yaml", "elbow", "--frames 16 --seed 1 --noise 0.02", chain);
+  ASSERT_FALSE(chain.eval.is_null());
+  const nlohmann::json& report = chain.eval;
+  const fs::path& dir = chain.dir;
   ASSERT_EQ(report.at("tori").size(), 1u);
   const auto& elbow = report["tori"][0];
   ASSERT_TRUE(elbow.at("found").get<bool>()) << report.dump(1);
@@ -82,7 +71,6 @@ TEST(Elbow, TorusSegmentFoundAtTwoCentimetreNoise) {
       EXPECT_TRUE(joined) << p.dump() << " does not join " << vertical_id;
     }
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_chain.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -23,25 +25,11 @@ constexpr double kSphereCentreTol_m = 0.03;
 constexpr double kBoxSizeTol_m = 0.05;  // about two pixels: faces lose their edge pixels
 constexpr double kBoxCentreTol_m = 0.04;
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(ARTISAN_CLI) + " " + args;
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(Shapes, SphereAndControlBoxFoundAtTwoCentimetreNoise) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_e2e_shapes_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  const std::string scene = std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/shapes.yaml";
-  const std::string d = dir.string();
-  ASSERT_EQ(run("scan " + scene + " --frames 16 --seed 1 --noise 0.02 -o " + d + " >/dev/null"), 0);
-  ASSERT_EQ(run("model " + d + "/frame-*.pcd -o " + d + "/world.json >/dev/null"), 0);
-  ASSERT_EQ(run("eval " + d + "/world.json --truth " + scene + " --labels " + d +
-                "/frame-000-label.pgm --json > " + d + "/eval.json"),
-            0);
-  std::ifstream in(dir / "eval.json");
-  const nlohmann::json report = nlohmann::json::parse(in);
+  artisan::e2e::ChainRun chain;
+  artisan::e2e::scanModelEval("shapes.yaml", "shapes", "--frames 16 --seed 1 --noise 0.02", chain);
+  ASSERT_FALSE(chain.eval.is_null());
+  const nlohmann::json& report = chain.eval;
   ASSERT_EQ(report.at("spheres").size(), 1u);
   const auto& sphere = report["spheres"][0];
   ASSERT_TRUE(sphere.at("found").get<bool>()) << report.dump(1);
@@ -65,7 +53,6 @@ TEST(Shapes, SphereAndControlBoxFoundAtTwoCentimetreNoise) {
   EXPECT_LT(box_offset, kBoxCentreTol_m);
   EXPECT_TRUE(report.at("false_spheres").empty()) << report["false_spheres"].dump();
   EXPECT_TRUE(report.at("false_boxes").empty()) << report["false_boxes"].dump();
-  fs::remove_all(dir);
 }
 
 }  // namespace
