@@ -528,15 +528,16 @@ TubeScore countOnTube(const std::vector<const Candidate*>& near, const TorusSegm
   double score = 0.0;
   for (const Candidate* c : near) {
     const Eigen::Vector3d p = X_TF * c->p_F;
+    // The distance to the tube first: most candidates are far from any one hypothesis, and
+    // the angle (an atan2) is needed only for those on it.
+    const double rho = std::hypot(p.x(), p.y());
+    const double e = std::abs(std::hypot(rho - big_r, p.z()) - r) / gate_m;
+    if (e > 1.0) continue;
     double theta = std::atan2(p.y(), p.x());
     if (theta < 0) theta += kTwoPi;
     if (theta > torus.sweep_rad) continue;
-    const double rho = std::hypot(p.x(), p.y());
-    const double e = std::abs(std::hypot(rho - big_r, p.z()) - r) / gate_m;
-    if (e <= 1.0) {
-      ++n;
-      score += 1.0 - e * e;
-    }
+    ++n;
+    score += 1.0 - e * e;
   }
   return {n, score};
 }
