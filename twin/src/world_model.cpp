@@ -147,6 +147,23 @@ class Reader {
     }
     return v / norm;
   }
+  /// A unit quaternion [w, x, y, z] (norm within 1e-3 of 1) as a rotation matrix.
+  Eigen::Matrix3d rotation(const json& value, const std::string& where) const {
+    if (!value.is_array() || value.size() != 4) {
+      fail(where, "expected a quaternion [w, x, y, z], got " + brief(value));
+    }
+    Eigen::Quaterniond q;
+    q.w() = number(value[0], where + "[0]");
+    q.x() = number(value[1], where + "[1]");
+    q.y() = number(value[2], where + "[2]");
+    q.z() = number(value[3], where + "[3]");
+    if (std::abs(q.norm() - 1.0) > 1e-3) {
+      std::ostringstream msg;
+      msg << "expected a unit quaternion, got norm " << q.norm();
+      fail(where, msg.str());
+    }
+    return q.normalized().toRotationMatrix();
+  }
   void onlyKeys(const json& object, std::initializer_list<const char*> keys,
                 const std::string& where) const {
     for (auto it = object.begin(); it != object.end(); ++it) {
@@ -231,21 +248,7 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
                where);
     BoxPrimitive box;
     const Eigen::Vector3d center = r.vector3(r.field(j, "center", where), where + ".center");
-    const json& o = r.field(j, "orientation", where);
-    if (!o.is_array() || o.size() != 4) {
-      r.fail(where + ".orientation", "expected a quaternion [w, x, y, z], got " + brief(o));
-    }
-    Eigen::Quaterniond q;
-    q.w() = r.number(o[0], where + ".orientation[0]");
-    q.x() = r.number(o[1], where + ".orientation[1]");
-    q.y() = r.number(o[2], where + ".orientation[2]");
-    q.z() = r.number(o[3], where + ".orientation[3]");
-    if (std::abs(q.norm() - 1.0) > 1e-3) {
-      std::ostringstream msg;
-      msg << "expected a unit quaternion, got norm " << q.norm();
-      r.fail(where + ".orientation", msg.str());
-    }
-    box.X_FB.linear() = q.normalized().toRotationMatrix();
+    box.X_FB.linear() = r.rotation(r.field(j, "orientation", where), where + ".orientation");
     box.X_FB.translation() = center;
     box.size_m = r.vector3(r.field(j, "size", where), where + ".size");
     for (int a = 0; a < 3; ++a) {
@@ -285,21 +288,7 @@ WorldPrimitive fromJson(const Reader& r, const json& j, const std::string& where
                where);
     TorusSegmentPrimitive torus;
     torus.X_FT.translation() = r.vector3(r.field(j, "center", where), where + ".center");
-    const json& o = r.field(j, "orientation", where);
-    if (!o.is_array() || o.size() != 4) {
-      r.fail(where + ".orientation", "expected a quaternion [w, x, y, z], got " + brief(o));
-    }
-    Eigen::Quaterniond q;
-    q.w() = r.number(o[0], where + ".orientation[0]");
-    q.x() = r.number(o[1], where + ".orientation[1]");
-    q.y() = r.number(o[2], where + ".orientation[2]");
-    q.z() = r.number(o[3], where + ".orientation[3]");
-    if (std::abs(q.norm() - 1.0) > 1e-3) {
-      std::ostringstream msg;
-      msg << "expected a unit quaternion, got norm " << q.norm();
-      r.fail(where + ".orientation", msg.str());
-    }
-    torus.X_FT.linear() = q.normalized().toRotationMatrix();
+    torus.X_FT.linear() = r.rotation(r.field(j, "orientation", where), where + ".orientation");
     for (auto [key, value] :
          {std::pair{"major_radius", &torus.major_radius_m},
           std::pair{"minor_radius", &torus.minor_radius_m}, std::pair{"sweep", &torus.sweep_rad}}) {
