@@ -310,14 +310,9 @@ ConeFitResult fitCone(const std::vector<Eigen::Vector3d>& points, const Eigen::V
     x << 0, 0, 0, 0, cone.radius_m, cone.slope;
     Eigen::VectorXd f(static_cast<Eigen::Index>(n));
     functor(x, f);
-    Eigen::NumericalDiff<ConeFunctor, Eigen::Central> numeric(functor);
-    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 6);
-    numeric.df(x, jac);
-    const double s2 = f.squaredNorm() / std::max(1.0, wsum - 6.0);
-    const Eigen::Matrix<double, 6, 6> jtj = jac.transpose() * jac;
-    Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(jtj);
-    if (!lu.isInvertible()) return failFit("degenerate geometry: singular information matrix");
-    const Eigen::Matrix<double, 6, 6> cov = s2 * lu.inverse();
+    const auto fc = detail::fitCovariance<6>(functor, x, f, wsum);
+    if (!fc) return failFit("degenerate geometry: singular information matrix");
+    const Eigen::Matrix<double, 6, 6>& cov = fc->covariance;
     out.sigma_axis_rad = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
     out.sigma_position_m = std::sqrt(std::max(0.0, cov(2, 2) + cov(3, 3)));
     // The radius at the middle of the extent: r + k t_mid.

@@ -4,9 +4,13 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <unsupported/Eigen/NumericalDiff>
 
 namespace artisan::modeling::detail {
 
@@ -23,6 +27,28 @@ inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& a) {
   const Eigen::Vector3d t =
       std::abs(a.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   return a.cross(t).normalized();
+}
+
+/// The covariance of a least-squares fit of N parameters at its optimum x: s^2 (J'J)^-1, with
+/// J the central-difference Jacobian of `functor` (an Eigen LM functor) at x, f its residuals
+/// there and s^2 = |f|^2 / max(1, wsum - N) (wsum: the sum of the final weights).
+template <int N>
+struct FitCovariance {
+  Eigen::Matrix<double, N, N> covariance;
+  double s2 = 0.0;  ///< the residual variance per degree of freedom
+};
+/// nullopt when J'J is singular (degenerate geometry).
+template <int N, typename Functor>
+std::optional<FitCovariance<N>> fitCovariance(const Functor& functor, const Eigen::VectorXd& x,
+                                              const Eigen::VectorXd& f, double wsum) {
+  Eigen::NumericalDiff<Functor, Eigen::Central> numeric(functor);
+  Eigen::MatrixXd jac(f.size(), N);
+  numeric.df(x, jac);
+  const double s2 = f.squaredNorm() / std::max(1.0, wsum - N);
+  const Eigen::Matrix<double, N, N> jtj = jac.transpose() * jac;
+  Eigen::FullPivLU<Eigen::Matrix<double, N, N>> lu(jtj);
+  if (!lu.isInvertible()) return std::nullopt;
+  return FitCovariance<N>{s2 * lu.inverse(), s2};
 }
 
 }  // namespace artisan::modeling::detail

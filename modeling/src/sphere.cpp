@@ -206,14 +206,9 @@ SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eige
   {
     Eigen::VectorXd f(static_cast<Eigen::Index>(n));
     functor(x, f);
-    Eigen::NumericalDiff<SphereFunctor, Eigen::Central> numeric(functor);
-    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 4);
-    numeric.df(x, jac);
-    const double s2 = f.squaredNorm() / std::max(1.0, wsum - 4.0);
-    const Eigen::Matrix4d jtj = jac.transpose() * jac;
-    Eigen::FullPivLU<Eigen::Matrix4d> lu(jtj);
-    if (!lu.isInvertible()) return failFit("degenerate geometry: singular information matrix");
-    const Eigen::Matrix4d cov = s2 * lu.inverse();
+    const auto fc = detail::fitCovariance<4>(functor, x, f, wsum);
+    if (!fc) return failFit("degenerate geometry: singular information matrix");
+    const Eigen::Matrix4d& cov = fc->covariance;
     out.sigma_position_m = std::sqrt(std::max(0.0, cov.topLeftCorner<3, 3>().trace()));
     out.sigma_radius_m = std::sqrt(std::max(0.0, cov(3, 3)));
   }

@@ -341,14 +341,9 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
   {
     Eigen::VectorXd f(static_cast<Eigen::Index>(n));
     functor(x, f);
-    Eigen::NumericalDiff<TorusFunctor, Eigen::Central> numeric(functor);
-    Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 7);
-    numeric.df(x, jac);
-    const double s2 = f.squaredNorm() / std::max(1.0, wsum - 7.0);
-    const Eigen::Matrix<double, 7, 7> jtj = jac.transpose() * jac;
-    Eigen::FullPivLU<Eigen::Matrix<double, 7, 7>> lu(jtj);
-    if (!lu.isInvertible()) return failFit("degenerate geometry: singular information matrix");
-    const Eigen::Matrix<double, 7, 7> cov = s2 * lu.inverse();
+    const auto fc = detail::fitCovariance<7>(functor, x, f, wsum);
+    if (!fc) return failFit("degenerate geometry: singular information matrix");
+    const Eigen::Matrix<double, 7, 7>& cov = fc->covariance;
     out.sigma_position_m = std::sqrt(std::max(0.0, cov.topLeftCorner<3, 3>().trace()));
     out.sigma_axis_rad = std::sqrt(std::max(0.0, cov(3, 3) + cov(4, 4)));
     out.sigma_major_radius_m = std::sqrt(std::max(0.0, cov(5, 5)));

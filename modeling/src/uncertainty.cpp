@@ -162,15 +162,10 @@ AlongRayCylinderFit fitCylinderAlongRays(const std::vector<RayPoint>& points,
   }
   out.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
   if (!std::isfinite(out.rms_m)) return fail("fit diverged (non-finite residuals)");
-  Eigen::NumericalDiff<Functor, Eigen::Central> numeric(functor);
-  Eigen::MatrixXd jac(static_cast<Eigen::Index>(n), 5);
-  numeric.df(x, jac);
-  const double dof = std::max(1.0, wsum - 5.0);
-  out.chi2_per_dof = f.squaredNorm() / dof;
-  const Eigen::Matrix<double, 5, 5> jtj = jac.transpose() * jac;
-  Eigen::FullPivLU<Eigen::Matrix<double, 5, 5>> lu(jtj);
-  if (!lu.isInvertible()) return fail("degenerate geometry: singular information matrix");
-  out.covariance = out.chi2_per_dof * lu.inverse();
+  const auto fc = detail::fitCovariance<5>(functor, x, f, wsum);
+  if (!fc) return fail("degenerate geometry: singular information matrix");
+  out.chi2_per_dof = fc->s2;
+  out.covariance = fc->covariance;
   out.sigma_axis_rad = std::sqrt(std::max(0.0, out.covariance(0, 0) + out.covariance(1, 1)));
   out.sigma_position_m = std::sqrt(std::max(0.0, out.covariance(2, 2) + out.covariance(3, 3)));
   out.sigma_radius_m = std::sqrt(std::max(0.0, out.covariance(4, 4)));
