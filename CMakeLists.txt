@@ -23,7 +23,13 @@ set_property(CACHE ARTISAN_SANITIZE PROPERTY STRINGS "" address thread)
 if(ARTISAN_SANITIZE STREQUAL "address")
   # float-cast-overflow (e.g. a huge double from the command line cast to int) is part of
   # clang's "undefined" group but not GCC's: named explicitly.
+  # Minus three UBSan checks: null and object-size, whose faults ASan reports itself (a null
+  # access is its SEGV, an object-size overrun its buffer overflow), and pointer-overflow
+  # (address arithmetic that wraps). Together they doubled the instrumented compile time of the
+  # Eigen-heavy sources (extraction.cpp: 49 s with them, 30 s without, clang 14 -O1), which
+  # kept CI over its 30 minutes.
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow
+    -fno-sanitize=null,object-size,pointer-overflow
     -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 elseif(ARTISAN_SANITIZE STREQUAL "thread")
