@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -24,6 +25,8 @@ using detail::format;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 /// Samples of the ray over the torus' bounding sphere: the step is (2 (R + r)) / 32, a fifth of
 /// the tube's radius for an elbow of R = 2.5 r, so no crossing of the tube falls between two.
+/// (A closed-form quartic with the end balls, tried instead, cost 1.8 us per hit against 0.5:
+/// the samples are cheap since arcDistance needs no trigonometry.)
 constexpr int kRaySamples = 32;
 /// Illinois iterations stop when the bracket is below this, metres.
 constexpr double kRootTol_m = 1e-10;
@@ -42,15 +45,35 @@ struct LocalTorus {
   Eigen::Matrix3d R_TF;
   Eigen::Vector3d p_TF;  // F's origin in T
   double major, minor, sweep;
+  double end_x, end_y;  // the direction of the arc's far end, (cos sweep, sin sweep)
   explicit LocalTorus(const TorusSegmentPrimitive& t)
       : R_TF(t.X_FT.linear().transpose()),
         p_TF(-(t.X_FT.linear().transpose() * t.X_FT.translation())),
         major(t.major_radius_m),
         minor(t.minor_radius_m),
-        sweep(std::min(t.sweep_rad, kTwoPi)) {}
+        sweep(std::min(t.sweep_rad, kTwoPi)),
+        end_x(std::cos(sweep)),
+        end_y(std::sin(sweep)) {}
+  /// Distance from p_T to the arc (the circle of radius `major` in z = 0 from angle 0 to
+  /// sweep): to the circle where p_T's azimuth is within the sweep, else to the nearer end
+  /// point. Without trigonometry: it runs some 50 times per ray of a missing fit hypothesis.
   [[nodiscard]] double arcDistance(const Eigen::Vector3d& p_T) const {
-    const double th = clampedAngle(p_T, sweep);
-    return (p_T - Eigen::Vector3d(major * std::cos(th), major * std::sin(th), 0.0)).norm();
+    // The azimuth is in [0, sweep] when p is left of the x axis and right of the far end (for
+    // sweeps up to pi), or not right of the x axis and left of the far end (wider ones).
+    const double left_of_start = p_T.y();
+    const double left_of_end = end_x * p_T.y() - end_y * p_T.x();
+    const bool within =
+        sweep >= kTwoPi || (sweep <= std::numbers::pi ? left_of_start >= 0 && left_of_end <= 0
+                                                      : left_of_start >= 0 || left_of_end <= 0);
+    if (within) {
+      const double radial = std::sqrt(p_T.x() * p_T.x() + p_T.y() * p_T.y()) - major;
+      return std::sqrt(radial * radial + p_T.z() * p_T.z());
+    }
+    // The nearer end by angle is the one whose direction has the larger dot product.
+    const bool far_end = end_x * p_T.x() + end_y * p_T.y() > p_T.x();
+    const Eigen::Vector3d end = far_end ? Eigen::Vector3d(major * end_x, major * end_y, 0.0)
+                                        : Eigen::Vector3d(major, 0.0, 0.0);
+    return (p_T - end).norm();
   }
 };
 
@@ -219,6 +242,29 @@ struct TorusFunctor {
   }
 };
 
+/// TorusFunctor with the major radius held at `major_m`: x = [c (3), a, b, r].
+struct FixedMajorFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+
+  const TorusFunctor* full = nullptr;
+  double major_m = 0.0;
+
+  [[nodiscard]] static Eigen::VectorXd expand(const Eigen::VectorXd& x6, double major_m) {
+    Eigen::VectorXd x(7);
+    x << x6.head<5>(), major_m, x6(5);
+    return x;
+  }
+  [[nodiscard]] int inputs() const { return 6; }
+  [[nodiscard]] int values() const { return full->values(); }
+  int operator()(const Eigen::VectorXd& x6, Eigen::VectorXd& f) const {
+    return (*full)(expand(x6, major_m), f);
+  }
+};
+
 TorusFitResult failFit(std::string reason) {
   TorusFitResult r;
   r.reason = std::move(reason);
@@ -307,22 +353,59 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
   functor.points = fit_points;
   functor.sqrt_w = &sqrt_w;
   functor.origin = p_FS;
-  Eigen::VectorXd x = model.start();
-  {
+  const auto reweight = [&](const Eigen::VectorXd& x7) {
+    const TorusSegmentPrimitive t = model.at(x7);
+    for (std::size_t i = 0; i < fit_points->size(); ++i) {
+      const double res = std::abs(TorusFunctor::residual(t, p_FS, (*fit_points)[i]));
+      sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
+    }
+  };
+  // Three Huber rounds of LM from x (7 parameters); false when it diverged.
+  const auto solve = [&](Eigen::VectorXd& x) {
     Eigen::NumericalDiff<TorusFunctor> numeric(functor);
     for (int round = 0; round < 3; ++round) {
       Eigen::LevenbergMarquardt<Eigen::NumericalDiff<TorusFunctor>> lm(numeric);
       lm.parameters.maxfev = params.max_iterations * 8;
       lm.minimize(x);
-      if (!x.allFinite()) return failFit("refinement diverged");
-      const TorusSegmentPrimitive t = model.at(x);
-      for (std::size_t i = 0; i < fit_points->size(); ++i) {
-        const double res = std::abs(TorusFunctor::residual(t, p_FS, (*fit_points)[i]));
-        sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
-      }
+      if (!x.allFinite()) return false;
+      reweight(x);
+    }
+    x(6) = std::abs(x(6));
+    return true;
+  };
+  const auto weightedRms = [&](const Eigen::VectorXd& x) {
+    const TorusSegmentPrimitive t = model.at(x);
+    double ss = 0.0;
+    for (const auto& p : *fit_points) ss += std::pow(TorusFunctor::residual(t, p_FS, p), 2);
+    return std::sqrt(ss / static_cast<double>(fit_points->size()));
+  };
+  const double rms_limit_m = params.max_rms_sigma * sigma_m;
+  const auto plausible = [&](const Eigen::VectorXd& x) {
+    return x(5) >= params.min_major_over_minor * x(6) &&
+           x(5) <= params.max_major_over_minor * x(6) && weightedRms(x) <= rms_limit_m;
+  };
+  Eigen::VectorXd x = model.start();
+  const bool free_ok = solve(x);
+  // A wrong minimum (about 1 fit in 150 on random elbows: the major radius drifts out of its
+  // range, or the tube settles across the bend): restart from the seed with the major radius
+  // held, then free it from there, and keep whichever explains the points better.
+  if (!free_ok || !plausible(x)) {
+    std::fill(sqrt_w.begin(), sqrt_w.end(), 1.0);
+    FixedMajorFunctor fixed{&functor, initial.major_radius_m};
+    const Eigen::VectorXd x7 = model.start();
+    Eigen::VectorXd x6(6);
+    x6 << x7.head<5>(), x7(6);
+    Eigen::NumericalDiff<FixedMajorFunctor> numeric(fixed);
+    Eigen::LevenbergMarquardt<Eigen::NumericalDiff<FixedMajorFunctor>> lm(numeric);
+    lm.parameters.maxfev = params.max_iterations * 8;
+    lm.minimize(x6);
+    Eigen::VectorXd restart = FixedMajorFunctor::expand(x6, initial.major_radius_m);
+    if (restart.allFinite()) {
+      reweight(restart);
+      if (solve(restart) && (!free_ok || weightedRms(restart) < weightedRms(x))) x = restart;
     }
   }
-  x(6) = std::abs(x(6));
+  if (!x.allFinite()) return failFit("refinement diverged");
   TorusFitResult out;
   out.torus = model.at(x);
   functor.points = &points;

@@ -192,10 +192,11 @@ TEST(TorusFit, NoisyElbowsMinorRadiusBiasAndIntervalCoverage) {
     const TorusSegmentPrimitive start = widened(perturbed(truth, rng, 0.02));
     const TorusFitResult fit = fitTorus(points, origin, kSigma_m, start, params);
     if (!fit.ok) {
-      // A fit that ends in a wrong minimum is rejected by its own RMS test (a result, not a
-      // wrong answer). clang's ASan build met one in 100 (trial 11: rms 2.8 cm at 5 mm noise;
-      // its floating point draws other trials than gcc's). Counted and bounded below, not
-      // taken into the statistics.
+      // A fit that ends in a wrong minimum is rejected by its own tests (a result, not a
+      // wrong answer). clang's ASan build met one in 100 before fitTorus restarted such fits
+      // with the major radius held (trial 11: rms 2.8 cm at 5 mm noise; its floating point
+      // draws other trials than gcc's); with the restart, 2 of 900 trials on seeds 12-14
+      // (6 without it). Counted and bounded below, not taken into the statistics.
       ++rejected;
       std::printf("trial %d rejected: %s\n", k, fit.reason.c_str());
       continue;
