@@ -10,6 +10,7 @@
 
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
+#include "artisan/modeling/sphere.h"
 #include "union_find.h"
 
 namespace artisan::modeling {
@@ -53,6 +54,92 @@ bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionPar
 }
 
 /// Least-squares plane through `points`, normal on the side of `reference_normal`.
+bool sameSphere(const SpherePrimitive& a, const SpherePrimitive& b, const FusionParams& p) {
+  const double r = std::min(a.radius_m, b.radius_m);
+  const double tol = p.spheres.merge_fraction * r;
+  return (a.center_F - b.center_F).norm() < tol && std::abs(a.radius_m - b.radius_m) < tol;
+}
+
+/// The cylinder of a cone's mean radius over its extent (for association only).
+CylinderPrimitive meanCylinder(const ConePrimitive& c) {
+  CylinderPrimitive out;
+  out.axis_point_F = c.axis_point_F;
+  out.axis_direction_F = c.axis_direction_F;
+  out.radius_m = 0.5 * (c.radius_min_end_m + c.radius_max_end_m);
+  out.extent_min_m = c.extent_min_m;
+  out.extent_max_m = c.extent_max_m;
+  return out;
+}
+
+/// Two cones are one reducer when their mean-radius cylinders are one (sameCylinder) and each
+/// one's radius at the other's middle agrees within the cylinders' radius tolerance.
+bool sameCone(const ConePrimitive& a, const ConePrimitive& b, const FusionParams& p) {
+  if (!sameCylinder(meanCylinder(a), meanCylinder(b), p.cylinders)) return false;
+  const auto middle = [](const ConePrimitive& c) {
+    return c.axis_point_F + 0.5 * (c.extent_min_m + c.extent_max_m) * c.axis_direction_F;
+  };
+  const auto radiusAtPoint = [](const ConePrimitive& c, const Eigen::Vector3d& q) {
+    return c.radiusAt((q - c.axis_point_F).dot(c.axis_direction_F));
+  };
+  const double tol = p.cylinders.max_radius_difference_m;
+  return std::abs(radiusAtPoint(a, middle(b)) - radiusAtPoint(b, middle(a))) <= tol &&
+         std::abs(radiusAtPoint(a, middle(a)) - radiusAtPoint(b, middle(a))) <= tol;
+}
+
+/// Two elbows are one when their centres are within the larger tube radius, their bend planes
+/// within max_torus_normal_angle_rad (either orientation), and both radii agree within
+/// spheres.merge_fraction of the smaller.
+bool sameTorus(const TorusSegmentPrimitive& a, const TorusSegmentPrimitive& b,
+               const FusionParams& p) {
+  const double r = std::max(a.minor_radius_m, b.minor_radius_m);
+  if ((a.X_FT.translation() - b.X_FT.translation()).norm() > r) return false;
+  const double cos_normal = std::abs(a.X_FT.linear().col(2).dot(b.X_FT.linear().col(2)));
+  if (cos_normal < std::cos(p.max_torus_normal_angle_rad)) return false;
+  const double f = p.spheres.merge_fraction;
+  return std::abs(a.major_radius_m - b.major_radius_m) <
+             f * std::min(a.major_radius_m, b.major_radius_m) &&
+         std::abs(a.minor_radius_m - b.minor_radius_m) <
+             f * std::min(a.minor_radius_m, b.minor_radius_m);
+}
+
+/// The cone `keep` with its extent grown to cover `other`'s (projected on keep's axis); the end
+/// radii follow keep's taper to the new ends.
+ConePrimitive coverCone(const ConePrimitive& keep, const ConePrimitive& other) {
+  ConePrimitive out = keep;
+  for (const double t : {other.extent_min_m, other.extent_max_m}) {
+    const Eigen::Vector3d q = other.axis_point_F + t * other.axis_direction_F;
+    const double s = (q - keep.axis_point_F).dot(keep.axis_direction_F);
+    out.extent_min_m = std::min(out.extent_min_m, s);
+    out.extent_max_m = std::max(out.extent_max_m, s);
+  }
+  out.radius_min_end_m = std::max(0.0, keep.radiusAt(out.extent_min_m));
+  out.radius_max_end_m = std::max(0.0, keep.radiusAt(out.extent_max_m));
+  return out;
+}
+
+/// The elbow `keep` with its sweep grown to cover `other`'s arc ends (angles about keep's axis,
+/// unwrapped about keep's middle; at most a full turn).
+TorusSegmentPrimitive coverTorus(const TorusSegmentPrimitive& keep,
+                                 const TorusSegmentPrimitive& other) {
+  const double mid = 0.5 * keep.sweep_rad;
+  double lo = 0.0, hi = keep.sweep_rad;
+  for (const double th : {0.0, other.sweep_rad}) {
+    const Eigen::Vector3d end_F =
+        other.X_FT * Eigen::Vector3d(other.major_radius_m * std::cos(th),
+                                     other.major_radius_m * std::sin(th), 0.0);
+    const Eigen::Vector3d p_T = keep.X_FT.inverse() * end_F;
+    double a = std::atan2(p_T.y(), p_T.x());
+    while (a - mid > std::numbers::pi) a -= 2 * std::numbers::pi;
+    while (a - mid < -std::numbers::pi) a += 2 * std::numbers::pi;
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+  }
+  TorusSegmentPrimitive out = keep;
+  out.X_FT.linear() = keep.X_FT.linear() * Eigen::AngleAxisd(lo, Eigen::Vector3d::UnitZ()).matrix();
+  out.sweep_rad = std::min(hi - lo, 2 * std::numbers::pi);
+  return out;
+}
+
 bool refitPlane(const std::vector<RayPoint>& points, const Eigen::Vector3d& reference_normal,
                 PlanePrimitive& out, double& rms) {
   if (points.size() < 3) return false;
@@ -140,6 +227,12 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
                        params.max_normal_angle_rad);
   ARTISAN_THROW_UNLESS(params.max_plane_offset_m > 0, "max_plane_offset_m must be > 0, got ",
                        params.max_plane_offset_m);
+  ARTISAN_THROW_UNLESS(
+      params.max_torus_normal_angle_rad > 0 && params.max_torus_normal_angle_rad <= M_PI / 2,
+      "max_torus_normal_angle_rad must be in (0, pi/2], got ", params.max_torus_normal_angle_rad);
+  ARTISAN_THROW_UNLESS(params.spheres.merge_fraction >= 0 && params.spheres.merge_fraction < 1,
+                       "spheres.merge_fraction must be in [0, 1), got ",
+                       params.spheres.merge_fraction);
   ARTISAN_THROW_UNLESS(params.plane_overlap_margin_m >= 0,
                        "plane_overlap_margin_m must be >= 0, got ", params.plane_overlap_margin_m);
   std::vector<Ref> refs;
@@ -162,8 +255,17 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       const auto* cj = std::get_if<CylinderPrimitive>(&sj);
       const auto* pi = std::get_if<PlanePrimitive>(&si);
       const auto* pj = std::get_if<PlanePrimitive>(&sj);
+      const auto* si_s = std::get_if<SpherePrimitive>(&si);
+      const auto* sj_s = std::get_if<SpherePrimitive>(&sj);
+      const auto* ki = std::get_if<ConePrimitive>(&si);
+      const auto* kj = std::get_if<ConePrimitive>(&sj);
+      const auto* ti = std::get_if<TorusSegmentPrimitive>(&si);
+      const auto* tj = std::get_if<TorusSegmentPrimitive>(&sj);
       if ((ci != nullptr && cj != nullptr && sameCylinder(*ci, *cj, params.cylinders)) ||
-          (pi != nullptr && pj != nullptr && samePlane(*pi, *pj, params))) {
+          (pi != nullptr && pj != nullptr && samePlane(*pi, *pj, params)) ||
+          (si_s != nullptr && sj_s != nullptr && sameSphere(*si_s, *sj_s, params)) ||
+          (ki != nullptr && kj != nullptr && sameCone(*ki, *kj, params)) ||
+          (ti != nullptr && tj != nullptr && sameTorus(*ti, *tj, params))) {
         uf.join(i, j);
       }
     }
@@ -240,15 +342,48 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
           out.notes.push_back(fused.primitive.id + ": plane refit failed; kept a member");
         }
       }
-    } else if (std::holds_alternative<SpherePrimitive>(fused.primitive.shape)) {
-      fused.primitive.id = "sph-" + std::to_string(next_sphere++);  // not merged across views
+    } else if (const auto* sph = std::get_if<SpherePrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "sph-" + std::to_string(next_sphere++);
+      if (merged) {
+        // One ball seen from several poses: refit on all its points, each along its own ray.
+        const SphereFitResult fit = fitSphereAlongRays(fused.points, *sph, params.spheres);
+        if (fit.ok) {
+          fused.primitive.shape = fit.sphere;
+          fused.primitive.fit_rms_m = fit.rms_m;
+          fused.primitive.point_count = fused.points.size();
+          fused.primitive.sigma_radius_m = fit.sigma_radius_m;
+          fused.primitive.sigma_position_m = fit.sigma_position_m;
+        } else {
+          out.notes.push_back(fused.primitive.id + ": sphere refit on " + std::to_string(g.size()) +
+                              " views failed (" + fit.reason + "); kept the best-supported member");
+        }
+      }
     } else if (std::holds_alternative<BoxPrimitive>(fused.primitive.shape)) {
       fused.primitive.id = "box-" + std::to_string(next_box++);  // not merged across views
-    } else if (std::holds_alternative<TorusSegmentPrimitive>(fused.primitive.shape)) {
-      fused.primitive.id = "tor-" + std::to_string(next_torus++);  // not merged across views
+    } else if (const auto* tor = std::get_if<TorusSegmentPrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "tor-" + std::to_string(next_torus++);
       torus_views.push_back(refs[best].view);
-    } else if (std::holds_alternative<ConePrimitive>(fused.primitive.shape)) {
-      fused.primitive.id = "cone-" + std::to_string(next_cone++);  // not merged across views
+      if (merged) {
+        // The best-supported member, its arc grown over the others' (not refit).
+        TorusSegmentPrimitive t = *tor;
+        for (int i : g) {
+          if (i != best)
+            t = coverTorus(t, std::get<TorusSegmentPrimitive>(refs[i].primitive->shape));
+        }
+        fused.primitive.shape = t;
+        fused.primitive.point_count = fused.points.size();
+      }
+    } else if (const auto* cone = std::get_if<ConePrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "cone-" + std::to_string(next_cone++);
+      if (merged) {
+        // The best-supported member, its extent grown over the others' (not refit).
+        ConePrimitive c = *cone;
+        for (int i : g) {
+          if (i != best) c = coverCone(c, std::get<ConePrimitive>(refs[i].primitive->shape));
+        }
+        fused.primitive.shape = c;
+        fused.primitive.point_count = fused.points.size();
+      }
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);
     }

@@ -12,6 +12,7 @@
 #include "artisan/common/error.h"
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/moments.h"
+#include "artisan/modeling/uncertainty.h"
 #include "small_util.h"
 
 namespace artisan::modeling {
@@ -19,7 +20,8 @@ namespace {
 
 using detail::format;
 
-/// x = [cx cy cz radius]; residuals = sqrt(w_i) (rho_i - rho_hit_i) (metres).
+/// x = [cx cy cz radius]; residuals = sqrt(w_i) (rho_i - rho_hit_i) / sigma_i, each along its
+/// own ray (views of several sensor poses), whitened by its own noise.
 struct SphereFunctor {
   using Scalar = double;
   using InputType = Eigen::VectorXd;
@@ -27,21 +29,22 @@ struct SphereFunctor {
   using JacobianType = Eigen::MatrixXd;
   enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
 
-  const std::vector<Eigen::Vector3d>* points = nullptr;
+  const std::vector<RayPoint>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
 
   [[nodiscard]] int inputs() const { return 4; }
   [[nodiscard]] int values() const { return static_cast<int>(points->size()); }
 
-  [[nodiscard]] double residual(const Eigen::VectorXd& x, const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d ray = p - origin;
+  /// The along-ray residual in metres.
+  [[nodiscard]] static double residual_m(const Eigen::VectorXd& x, const RayPoint& p) {
+    const Eigen::Vector3d ray = p.p_FP - p.p_FS;
     const double rho = ray.norm();
-    return rho - sphereHitRange(origin, ray / rho, x.head<3>(), x(3));
+    return rho - sphereHitRange(p.p_FS, ray / rho, x.head<3>(), x(3));
   }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     for (std::size_t i = 0; i < points->size(); ++i) {
-      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residual(x, (*points)[i]);
+      const RayPoint& p = (*points)[i];
+      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residual_m(x, p) / p.sigma_m;
     }
     return 0;
   }
@@ -129,11 +132,8 @@ QuadricSphere quadricSphere(const std::vector<Eigen::Vector3d>& points,
   return out;
 }
 
-SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p_FS,
-                          double sigma_m, const SpherePrimitive& initial,
-                          const SphereParams& params) {
-  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
-                       "fitSphere: sigma_m must be > 0, got ", sigma_m);
+SphereFitResult fitSphereAlongRays(const std::vector<RayPoint>& points,
+                                   const SpherePrimitive& initial, const SphereParams& params) {
   ARTISAN_THROW_UNLESS(params.min_points >= 5, "fitSphere: min_points must be >= 5, got ",
                        params.min_points);
   ARTISAN_THROW_UNLESS(params.min_radius_m > 0 && params.max_radius_m > params.min_radius_m,
@@ -148,28 +148,32 @@ SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eige
     return failFit("too few points: " + std::to_string(n) + " < " +
                    std::to_string(params.min_points));
   }
-  if (!p_FS.allFinite()) return failFit("non-finite sensor origin");
-  for (const auto& p : points) {
-    if (!p.allFinite() || (p - p_FS).norm() <= 0) return failFit("non-finite point");
+  for (const RayPoint& p : points) {
+    ARTISAN_THROW_UNLESS(p.sigma_m > 0 && std::isfinite(p.sigma_m),
+                         "fitSphere: sigma_m must be > 0, got ", p.sigma_m);
+    if (!p.p_FS.allFinite()) return failFit("non-finite sensor origin");
+    if (!p.p_FP.allFinite() || (p.p_FP - p.p_FS).norm() <= 0) {
+      return failFit("non-finite point");
+    }
   }
   if (!initial.center_F.allFinite() || !(initial.radius_m > 0) ||
       !std::isfinite(initial.radius_m)) {
     return failFit("invalid initial sphere");
   }
-  std::vector<Eigen::Vector3d> subsample;
-  const std::vector<Eigen::Vector3d>* fit_points = &points;
+  std::vector<RayPoint> subsample;
+  const std::vector<RayPoint>* fit_points = &points;
   if (params.max_refinement_points > 0 && n > params.max_refinement_points) {
     const std::size_t stride =
         (n + params.max_refinement_points - 1) / params.max_refinement_points;
     for (std::size_t i = 0; i < n; i += stride) subsample.push_back(points[i]);
     fit_points = &subsample;
   }
-  const double huber = params.huber_sigma * sigma_m;
+  // Huber threshold on the whitened residual.
+  const double huber = params.huber_sigma;
   std::vector<double> sqrt_w(fit_points->size(), 1.0);
   SphereFunctor functor;
   functor.points = fit_points;
   functor.sqrt_w = &sqrt_w;
-  functor.origin = p_FS;
   Eigen::VectorXd x(4);
   x << initial.center_F, initial.radius_m;
   {
@@ -180,7 +184,8 @@ SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eige
       lm.minimize(x);
       if (!x.allFinite()) return failFit("refinement diverged");
       for (std::size_t i = 0; i < fit_points->size(); ++i) {
-        const double res = std::abs(functor.residual(x, (*fit_points)[i]));
+        const RayPoint& p = (*fit_points)[i];
+        const double res = std::abs(SphereFunctor::residual_m(x, p)) / p.sigma_m;
         sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
       }
     }
@@ -190,16 +195,19 @@ SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eige
   functor.points = &points;
   sqrt_w.assign(n, 1.0);
   double sum_sq = 0.0;
+  double sum_sq_whitened = 0.0;
   double wsum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double res = functor.residual(x, points[i]);
+    const double res = SphereFunctor::residual_m(x, points[i]);
     sum_sq += res * res;
-    const double a = std::abs(res);
+    const double a = std::abs(res) / points[i].sigma_m;
+    sum_sq_whitened += a * a;
     sqrt_w[i] = a <= huber ? 1.0 : std::sqrt(huber / a);
     wsum += sqrt_w[i] * sqrt_w[i];
   }
   SphereFitResult out;
   out.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
+  const double rms_sigmas = std::sqrt(sum_sq_whitened / static_cast<double>(n));
   out.sphere.center_F = x.head<3>();
   out.sphere.radius_m = x(3);
   if (!std::isfinite(out.rms_m)) return failFit("refinement produced non-finite residuals");
@@ -221,22 +229,34 @@ SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eige
     out.reason = "radius absurd: " + format(r) + " m > " + format(params.max_radius_m) + " m";
     return out;
   }
-  // The points must lie on the sensor's side of the sphere (a concave bowl is not a ball).
-  const double centre_range = (out.sphere.center_F - p_FS).norm();
-  double mean_range = 0.0;
-  for (const auto& p : points) mean_range += (p - p_FS).norm();
-  mean_range /= static_cast<double>(n);
-  if (mean_range > centre_range) {
+  // The points must lie on their sensors' side of the sphere (a concave bowl is not a ball):
+  // on average nearer to their own sensor than the centre is.
+  double behind_m = 0.0;
+  for (const RayPoint& p : points) {
+    behind_m += (p.p_FP - p.p_FS).norm() - (out.sphere.center_F - p.p_FS).norm();
+  }
+  if (behind_m > 0) {
     out.reason = "points lie behind the sphere's centre (concave)";
     return out;
   }
-  if (out.rms_m > params.max_rms_sigma * sigma_m) {
-    out.reason = "sphere does not explain the points: rms " + format(out.rms_m) + " m > " +
-                 format(params.max_rms_sigma) + " sigma (" + format(sigma_m) + " m)";
+  if (rms_sigmas > params.max_rms_sigma) {
+    out.reason = "sphere does not explain the points: rms " + format(out.rms_m) + " m (" +
+                 format(rms_sigmas) + " sigma) > " + format(params.max_rms_sigma) + " sigma";
     return out;
   }
   out.ok = true;
   return out;
+}
+
+SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p_FS,
+                          double sigma_m, const SpherePrimitive& initial,
+                          const SphereParams& params) {
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "fitSphere: sigma_m must be > 0, got ", sigma_m);
+  std::vector<RayPoint> rays;
+  rays.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) rays.push_back({p, p_FS, sigma_m});
+  return fitSphereAlongRays(rays, initial, params);
 }
 
 SphereDecision classifySphere(const std::vector<Eigen::Vector3d>& points,

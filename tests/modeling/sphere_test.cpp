@@ -10,6 +10,7 @@
 
 #include "artisan/common/error.h"
 #include "artisan/modeling/extraction.h"
+#include "artisan/modeling/fusion.h"
 #include "artisan/modeling/reconstruct.h"
 #include "synthetic_scan.h"
 
@@ -221,6 +222,54 @@ TEST(Reconstruct, NoSphereFromCylindersOrPlanes) {
   const auto frames = testing::scanFrames(scene, scanner(0.02), 16, 12);
   const ModelResult r = reconstruct(frames, {});
   EXPECT_TRUE(spheres(r).empty());
+}
+
+// Multi-view fusion: the ball of FindsASphereAtTwoCentimetreNoise seen from a second pose (3.6 m
+// to the side) is one sphere, refit on both views' points along each point's own ray.
+TEST(FuseViews, OneBallFromTwoPosesIsOneSphereRefitOnBoth) {
+  Scene scene = room();
+  const Eigen::Vector3d c(5, 0.2, 1.0);
+  scene.spheres.push_back({c, 0.25});
+  SphericalScanner side = scanner(0.02);
+  side.X_FS = testing::lookAt(Eigen::Vector3d(2.0, -3.0, 1.2), c);
+  const std::vector<ViewModel> views{
+      reconstructView(testing::scanFrames(scene, scanner(0.02), 16, 11), {}, "front"),
+      reconstructView(testing::scanFrames(scene, side, 16, 13), {}, "side")};
+  std::vector<const Primitive*> per_view;
+  for (const ViewModel& v : views) {
+    for (const Primitive& p : v.primitives) {
+      if (std::holds_alternative<SpherePrimitive>(p.shape)) per_view.push_back(&p);
+    }
+  }
+  ASSERT_EQ(per_view.size(), 2u) << "one sphere in each view";
+  const FusionResult fused = fuseViews(views);
+  std::vector<const FusedPrimitive*> balls;
+  for (const FusedPrimitive& f : fused.primitives) {
+    if (std::holds_alternative<SpherePrimitive>(f.primitive.shape)) balls.push_back(&f);
+  }
+  for (const std::string& note : fused.notes) std::printf("note: %s\n", note.c_str());
+  ASSERT_EQ(balls.size(), 1u) << "the two views' spheres are one ball";
+  const FusedPrimitive& ball = *balls[0];
+  EXPECT_EQ(ball.members.size(), 2u);
+  EXPECT_EQ(ball.primitive.point_count, ball.points.size());
+  const auto& s = std::get<SpherePrimitive>(ball.primitive.shape);
+  std::printf(
+      "fused sphere: radius error %+.2f mm (sigma %.2f; the views %+.2f +- %.2f, %+.2f +- "
+      "%.2f), centre error %.1f mm, %zu points\n",
+      1000 * (s.radius_m - 0.25), 1000 * ball.primitive.sigma_radius_m,
+      1000 * (std::get<SpherePrimitive>(per_view[0]->shape).radius_m - 0.25),
+      1000 * per_view[0]->sigma_radius_m,
+      1000 * (std::get<SpherePrimitive>(per_view[1]->shape).radius_m - 0.25),
+      1000 * per_view[1]->sigma_radius_m, 1000 * (s.center_F - c).norm(), ball.points.size());
+  EXPECT_GT(ball.points.size(), per_view[0]->point_count);
+  EXPECT_GT(ball.points.size(), per_view[1]->point_count);
+  EXPECT_NEAR(s.radius_m, 0.25, 0.01);
+  EXPECT_LT((s.center_F - c).norm(), 0.02);
+  // Two views constrain the ball better than either alone.
+  EXPECT_LT(ball.primitive.sigma_radius_m,
+            std::min(per_view[0]->sigma_radius_m, per_view[1]->sigma_radius_m));
+  EXPECT_LT(ball.primitive.sigma_position_m,
+            std::min(per_view[0]->sigma_position_m, per_view[1]->sigma_position_m));
 }
 
 }  // namespace

@@ -19,8 +19,13 @@
 /// with the most points, then trimmed (outlier_gate_sigma, trim_rounds); extents are recomputed
 /// from the kept points (the union). Merged planes are
 /// a least-squares plane through all points (range noise is unbiased for a plane) with the
-/// convex outline of all points. Quadric patches are passed through. A failed refit keeps the
-/// best-supported member (noted in `notes`).
+/// convex outline of all points. Spheres (centres and radii within SphereParams::merge_fraction)
+/// are refit on all their points along each point's own ray (fitSphereAlongRays). Cones (their
+/// mean-radius cylinders one by sameCylinder, radii agreeing at each other's middle) and elbows
+/// (centres within the tube radius, bend planes parallel, radii agreeing) are merged into their
+/// best-supported member with the extent or arc grown over the others', not refit (their fits
+/// take one sensor origin). Boxes and quadric patches are passed through. A failed refit keeps
+/// the best-supported member (noted in `notes`).
 ///
 /// All views must share the frame F (scan files of a site are all in the site's frame; the
 /// simulator's in the world). Pose refinement is not done: poses are taken as known.
@@ -36,6 +41,7 @@
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/reconstruct.h"
+#include "artisan/modeling/sphere.h"
 #include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
@@ -72,6 +78,13 @@ struct FusionParams {
   double outlier_gate_sigma = 3.0;
   int trim_rounds = 3;  ///< >= 0; 0 = no trimming
   AlongRayFitParams fit;
+  /// Spheres: one ball when centres and radii agree within spheres.merge_fraction of the
+  /// smaller radius; a merged ball is refit (fitSphereAlongRays) with these params. The same
+  /// fraction bounds the two radii of elbows (torus segments) that are one.
+  SphereParams spheres;
+  /// Elbows are one when their centres are within the larger tube radius and their bend
+  /// planes within this angle (either orientation). (0, pi/2].
+  double max_torus_normal_angle_rad = 15.0 * std::numbers::pi / 180.0;
 };
 
 struct FusedPrimitive {

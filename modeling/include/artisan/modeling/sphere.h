@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "artisan/modeling/primitive.h"
+#include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
 
@@ -72,6 +73,14 @@ struct SphereFitResult {
 SphereFitResult fitSphere(const std::vector<Eigen::Vector3d>& points_F, const Eigen::Vector3d& p_FS,
                           double sigma_m, const SpherePrimitive& initial,
                           const SphereParams& params);
+
+/// The same fit on points of several views (multi-view fusion): each point along its own ray
+/// from its own sensor origin, its residual whitened by its own sigma_m; the RMS test is on
+/// the whitened residuals (max_rms_sigma), the concavity test per point against its own
+/// sensor. fitSphere is this with one origin and one sigma. Throws artisan::Error on invalid
+/// params or a point's sigma_m <= 0.
+SphereFitResult fitSphereAlongRays(const std::vector<RayPoint>& points,
+                                   const SpherePrimitive& initial, const SphereParams& params);
 
 /// The range at which the ray from `origin` along unit `u` meets the sphere, extended through
 /// the tangent ray for a miss (the measurement model of fitSphere).

@@ -1,0 +1,132 @@
+// fuseViews on hand-made views: which cones and elbows of two views are one, and what the merged
+// primitive covers. (Cylinders, planes and spheres from scanned views: tests/e2e/multiview_test,
+// FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
+#include "artisan/modeling/fusion.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <variant>
+
+#include "artisan/common/error.h"
+
+namespace artisan::modeling {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+/// `n` placeholder supporting points (fuseViews only counts and carries them for these kinds).
+std::vector<RayPoint> support(std::size_t n, const Eigen::Vector3d& p_FS) {
+  return std::vector<RayPoint>(n, RayPoint{Eigen::Vector3d(5, 0, 1), p_FS, 0.01});
+}
+
+ViewModel view(const std::string& name, const Eigen::Vector3d& p_FS) {
+  ViewModel v;
+  v.name = name;
+  v.X_FS.translation() = p_FS;
+  v.sigma_m = 0.01;
+  return v;
+}
+
+void add(ViewModel& v, const std::string& id, PrimitiveShape shape, std::size_t points) {
+  Primitive p;
+  p.id = id;
+  p.shape = std::move(shape);
+  p.point_count = points;
+  v.primitives.push_back(p);
+  v.support.push_back(support(points, v.X_FS.translation()));
+}
+
+/// A reducer along +x through (5, 0, 1): radius 0.08 m at t = 0, shrinking 2 cm per 30 cm.
+ConePrimitive reducer(double t0, double t1) {
+  ConePrimitive c;
+  c.axis_point_F = Eigen::Vector3d(5, 0, 1);
+  c.axis_direction_F = Eigen::Vector3d::UnitX();
+  c.extent_min_m = t0;
+  c.extent_max_m = t1;
+  c.radius_min_end_m = 0.08 - t0 * 0.02 / 0.3;
+  c.radius_max_end_m = 0.08 - t1 * 0.02 / 0.3;
+  return c;
+}
+
+/// An elbow about (2, 3, 1) bending in the x-y plane (R 0.3 m, r 0.08 m), its arc from angle
+/// `from` over `sweep` radians.
+TorusSegmentPrimitive elbow(double from, double sweep) {
+  TorusSegmentPrimitive t;
+  t.X_FT.translation() = Eigen::Vector3d(2, 3, 1);
+  t.X_FT.linear() = Eigen::AngleAxisd(from, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  t.major_radius_m = 0.3;
+  t.minor_radius_m = 0.08;
+  t.sweep_rad = sweep;
+  return t;
+}
+
+template <typename Shape>
+std::vector<const FusedPrimitive*> ofKind(const FusionResult& r) {
+  std::vector<const FusedPrimitive*> out;
+  for (const FusedPrimitive& f : r.primitives) {
+    if (std::holds_alternative<Shape>(f.primitive.shape)) out.push_back(&f);
+  }
+  return out;
+}
+
+TEST(FuseViews, OneReducerSeenTwiceIsOneConeCoveringBothExtents) {
+  ViewModel a = view("a", Eigen::Vector3d(0, 0, 1));
+  ViewModel b = view("b", Eigen::Vector3d(5, -5, 1));
+  add(a, "cone-1", reducer(-0.3, 0.0), 100);
+  add(b, "cone-1", reducer(-0.1, 0.25), 50);
+  // A wider cone beside it (radius 0.2 m) is another object.
+  ConePrimitive other = reducer(-0.3, 0.0);
+  other.radius_min_end_m += 0.12;
+  other.radius_max_end_m += 0.12;
+  other.axis_point_F.y() += 0.5;
+  add(b, "cone-2", other, 40);
+  const FusionResult r = fuseViews({a, b});
+  const auto cones = ofKind<ConePrimitive>(r);
+  ASSERT_EQ(cones.size(), 2u);
+  const FusedPrimitive& merged = cones[0]->members.size() == 2 ? *cones[0] : *cones[1];
+  ASSERT_EQ(merged.members.size(), 2u);
+  EXPECT_EQ(merged.primitive.point_count, 150u);
+  EXPECT_EQ(merged.points.size(), 150u);
+  const auto& c = std::get<ConePrimitive>(merged.primitive.shape);
+  // The best-supported member (a) with its extent grown over b's, the radii on a's taper.
+  EXPECT_NEAR(c.extent_min_m, -0.3, 1e-12);
+  EXPECT_NEAR(c.extent_max_m, 0.25, 1e-12);
+  EXPECT_NEAR(c.radius_min_end_m, 0.10, 1e-12);
+  EXPECT_NEAR(c.radius_max_end_m, 0.08 - 0.25 * 0.02 / 0.3, 1e-12);
+}
+
+TEST(FuseViews, OneElbowSeenTwiceIsOneTorusCoveringBothArcs) {
+  ViewModel a = view("a", Eigen::Vector3d(-3, 3, 1));
+  ViewModel b = view("b", Eigen::Vector3d(2, -2, 1));
+  add(a, "tor-1", elbow(0.0, 1.0), 80);
+  add(b, "tor-1", elbow(0.5, kPi / 2 - 0.5), 40);
+  // The same centre and radii but bending in a perpendicular plane: another elbow.
+  TorusSegmentPrimitive crossed = elbow(0.0, 1.0);
+  crossed.X_FT.linear() = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  add(b, "tor-2", crossed, 30);
+  const FusionResult r = fuseViews({a, b});
+  const auto tori = ofKind<TorusSegmentPrimitive>(r);
+  ASSERT_EQ(tori.size(), 2u);
+  const FusedPrimitive& merged = tori[0]->members.size() == 2 ? *tori[0] : *tori[1];
+  ASSERT_EQ(merged.members.size(), 2u);
+  EXPECT_EQ(merged.primitive.point_count, 120u);
+  const auto& t = std::get<TorusSegmentPrimitive>(merged.primitive.shape);
+  EXPECT_NEAR(t.sweep_rad, kPi / 2, 1e-9);
+  // The arc still starts where a's did (angle 0 on a's x axis).
+  EXPECT_NEAR((t.X_FT.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((t.X_FT.translation() - Eigen::Vector3d(2, 3, 1)).norm(), 0.0, 1e-12);
+}
+
+TEST(FuseViews, BadTorusAngleOrSphereFractionIsAClearError) {
+  FusionParams p;
+  p.max_torus_normal_angle_rad = 0.0;
+  EXPECT_THROW(fuseViews({}, p), Error);
+  p = FusionParams{};
+  p.spheres.merge_fraction = 1.0;
+  EXPECT_THROW(fuseViews({}, p), Error);
+}
+
+}  // namespace
+}  // namespace artisan::modeling
