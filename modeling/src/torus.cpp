@@ -608,8 +608,10 @@ TubeScore countOnTube(const std::vector<const Candidate*>& near, const TorusSegm
     const Eigen::Vector3d p = X_TF * c->p_F;
     // The distance to the tube first: most candidates are far from any one hypothesis, and
     // the angle (an atan2) is needed only for those on it.
-    const double rho = std::hypot(p.x(), p.y());
-    const double e = std::abs(std::hypot(rho - big_r, p.z()) - r) / gate_m;
+    // (sqrt, not std::hypot: metre-scale values cannot overflow, and glibc's hypot cost a
+    // tenth of a whole IODOX reconstruction here.)
+    const double radial = std::sqrt(p.x() * p.x() + p.y() * p.y()) - big_r;
+    const double e = std::abs(std::sqrt(radial * radial + p.z() * p.z()) - r) / gate_m;
     if (e > 1.0) continue;
     double theta = std::atan2(p.y(), p.x());
     if (theta < 0) theta += kTwoPi;
@@ -710,7 +712,8 @@ double bendEndAngle(const TorusSegmentPrimitive& t, const std::vector<Eigen::Vec
     for (std::size_t i = 0; i < p_T.size(); ++i) {
       double e;
       if (angle[i] <= te) {
-        e = std::hypot(std::hypot(p_T[i].x(), p_T[i].y()) - big_r, p_T[i].z()) - r;
+        const double radial = std::sqrt(p_T[i].x() * p_T[i].x() + p_T[i].y() * p_T[i].y()) - big_r;
+        e = std::sqrt(radial * radial + p_T[i].z() * p_T[i].z()) - r;
       } else {
         const Eigen::Vector3d w = p_T[i] - q;
         e = (w - w.dot(tau) * tau).norm() - r;
