@@ -22,13 +22,7 @@ using detail::format;
 /// x = [alpha beta s t radius slope] about axis a0 through c0 with perpendicular basis e1, e2:
 /// axis = normalize(a0 + alpha e1 + beta e2), point = c0 + s e1 + t e2, radius at the point's
 /// axial plane. With `fix_slope` the slope is held at 0 and x has 5 entries (the cylinder).
-struct ConeFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct ConeFunctor : detail::LmFunctor {
   const std::vector<Eigen::Vector3d>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();

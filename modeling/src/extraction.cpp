@@ -40,13 +40,7 @@ struct CylinderParametrization {
   }
 };
 
-struct CylinderFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct CylinderFunctor : detail::LmFunctor {
   const std::vector<Eigen::Vector3d>* points = nullptr;
   const std::vector<double>* sqrt_weights = nullptr;
   Eigen::Vector3d origin;

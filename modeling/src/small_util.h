@@ -29,6 +29,16 @@ inline Eigen::Vector3d anyPerpendicular(const Eigen::Vector3d& a) {
   return a.cross(t).normalized();
 }
 
+/// The types Eigen's unsupported LevenbergMarquardt and NumericalDiff expect of a functor
+/// (dynamic parameter and residual counts); each fit's functor derives from it.
+struct LmFunctor {
+  using Scalar = double;
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+};
+
 /// The covariance of a least-squares fit of N parameters at its optimum x: s^2 (J'J)^-1, with
 /// J the central-difference Jacobian of `functor` (an Eigen LM functor) at x, f its residuals
 /// there and s^2 = |f|^2 / max(1, wsum - N) (wsum: the sum of the final weights).

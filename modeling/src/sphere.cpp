@@ -22,13 +22,7 @@ using detail::format;
 
 /// x = [cx cy cz radius]; residuals = sqrt(w_i) (rho_i - rho_hit_i) / sigma_i, each along its
 /// own ray (views of several sensor poses), whitened by its own noise.
-struct SphereFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct SphereFunctor : detail::LmFunctor {
   const std::vector<RayPoint>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
 

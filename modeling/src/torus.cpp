@@ -212,13 +212,7 @@ struct TorusModel {
   }
 };
 
-struct TorusFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct TorusFunctor : detail::LmFunctor {
   const TorusModel* model = nullptr;
   const std::vector<Eigen::Vector3d>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
@@ -243,13 +237,7 @@ struct TorusFunctor {
 };
 
 /// TorusFunctor with the major radius held at `major_m`: x = [c (3), a, b, r].
-struct FixedMajorFunctor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct FixedMajorFunctor : detail::LmFunctor {
   const TorusFunctor* full = nullptr;
   double major_m = 0.0;
 
@@ -391,7 +379,9 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
   // held, then free it from there, and keep whichever explains the points better.
   if (!free_ok || !plausible(x)) {
     std::fill(sqrt_w.begin(), sqrt_w.end(), 1.0);
-    FixedMajorFunctor fixed{&functor, initial.major_radius_m};
+    FixedMajorFunctor fixed;
+    fixed.full = &functor;
+    fixed.major_m = initial.major_radius_m;
     const Eigen::VectorXd x7 = model.start();
     Eigen::VectorXd x6(6);
     x6 << x7.head<5>(), x7(6);

@@ -32,13 +32,7 @@ struct Basis {
   }
 };
 
-struct Functor {
-  using Scalar = double;
-  using InputType = Eigen::VectorXd;
-  using ValueType = Eigen::VectorXd;
-  using JacobianType = Eigen::MatrixXd;
-  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
-
+struct Functor : detail::LmFunctor {
   const std::vector<RayPoint>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
   Basis basis;
