@@ -11,6 +11,7 @@
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/sphere.h"
+#include "artisan/modeling/torus.h"
 #include "union_find.h"
 
 namespace artisan::modeling {
@@ -364,14 +365,31 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       fused.primitive.id = "tor-" + std::to_string(next_torus++);
       torus_views.push_back(refs[best].view);
       if (merged) {
-        // The best-supported member, its arc grown over the others' (not refit).
+        // One elbow seen from several poses: the best-supported member, its arc grown over the
+        // others', refit on all their points along each point's own ray.
         TorusSegmentPrimitive t = *tor;
         for (int i : g) {
-          if (i != best)
+          if (i != best) {
             t = coverTorus(t, std::get<TorusSegmentPrimitive>(refs[i].primitive->shape));
+          }
         }
+        const std::vector<std::string> joins = t.joins;
         fused.primitive.shape = t;
         fused.primitive.point_count = fused.points.size();
+        const TorusFitResult fit = fitTorusAlongRays(fused.points, t, params.tori);
+        if (fit.ok) {
+          TorusSegmentPrimitive refit = fit.torus;
+          refit.joins = joins;
+          fused.primitive.shape = refit;
+          fused.primitive.fit_rms_m = fit.rms_m;
+          fused.primitive.sigma_radius_m = fit.sigma_minor_radius_m;
+          fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
+          fused.primitive.sigma_position_m = fit.sigma_position_m;
+        } else {
+          out.notes.push_back(fused.primitive.id + ": elbow refit on " + std::to_string(g.size()) +
+                              " views failed (" + fit.reason +
+                              "); kept the best-supported member, its arc grown over the others'");
+        }
       }
     } else if (const auto* cone = std::get_if<ConePrimitive>(&fused.primitive.shape)) {
       fused.primitive.id = "cone-" + std::to_string(next_cone++);

@@ -212,25 +212,27 @@ struct TorusModel {
   }
 };
 
+/// Residuals sqrt(w_i) (rho_i - rho_hit_i) / sigma_i, each along its own ray (points of
+/// several views), whitened by its own noise.
 struct TorusFunctor : detail::LmFunctor {
   const TorusModel* model = nullptr;
-  const std::vector<Eigen::Vector3d>* points = nullptr;
+  const std::vector<RayPoint>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
 
   [[nodiscard]] int inputs() const { return 7; }
   [[nodiscard]] int values() const { return static_cast<int>(points->size()); }
 
-  static double residual(const TorusSegmentPrimitive& t, const Eigen::Vector3d& origin,
-                         const Eigen::Vector3d& p) {
-    const Eigen::Vector3d ray = p - origin;
+  /// The along-ray residual in metres.
+  static double residual_m(const TorusSegmentPrimitive& t, const RayPoint& p) {
+    const Eigen::Vector3d ray = p.p_FP - p.p_FS;
     const double rho = ray.norm();
-    return rho - torusHitRange(origin, ray / rho, t).range_m;
+    return rho - torusHitRange(p.p_FS, ray / rho, t).range_m;
   }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     const TorusSegmentPrimitive t = model->at(x);
     for (std::size_t i = 0; i < points->size(); ++i) {
-      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residual(t, origin, (*points)[i]);
+      const RayPoint& p = (*points)[i];
+      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residual_m(t, p) / p.sigma_m;
     }
     return 0;
   }
@@ -305,28 +307,29 @@ void setArc(TorusSegmentPrimitive& t, double theta0, double theta1) {
 
 }  // namespace
 
-TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p_FS,
-                        double sigma_m, const TorusSegmentPrimitive& initial,
-                        const TorusParams& params) {
-  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m), "fitTorus: sigma_m must be > 0, got ",
-                       sigma_m);
+TorusFitResult fitTorusAlongRays(const std::vector<RayPoint>& points,
+                                 const TorusSegmentPrimitive& initial, const TorusParams& params) {
   validate(params);
+  for (const RayPoint& p : points) {
+    ARTISAN_THROW_UNLESS(p.sigma_m > 0 && std::isfinite(p.sigma_m),
+                         "fitTorus: sigma_m must be > 0, got ", p.sigma_m);
+  }
   const std::size_t n = points.size();
   if (n < params.min_points) {
     return failFit("too few points: " + std::to_string(n) + " < " +
                    std::to_string(params.min_points));
   }
-  if (!p_FS.allFinite()) return failFit("non-finite sensor origin");
-  for (const auto& p : points) {
-    if (!p.allFinite() || (p - p_FS).norm() <= 0) return failFit("non-finite point");
+  for (const RayPoint& p : points) {
+    if (!p.p_FS.allFinite()) return failFit("non-finite sensor origin");
+    if (!p.p_FP.allFinite() || (p.p_FP - p.p_FS).norm() <= 0) return failFit("non-finite point");
   }
   if (!initial.X_FT.matrix().allFinite() || !(initial.major_radius_m > 0) ||
       !(initial.minor_radius_m > 0) || !(initial.sweep_rad > 0) ||
       !std::isfinite(initial.major_radius_m + initial.minor_radius_m + initial.sweep_rad)) {
     return failFit("invalid initial torus");
   }
-  std::vector<Eigen::Vector3d> subsample;
-  const std::vector<Eigen::Vector3d>* fit_points = &points;
+  std::vector<RayPoint> subsample;
+  const std::vector<RayPoint>* fit_points = &points;
   if (params.max_refinement_points > 0 && n > params.max_refinement_points) {
     const std::size_t stride =
         (n + params.max_refinement_points - 1) / params.max_refinement_points;
@@ -334,17 +337,17 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
     fit_points = &subsample;
   }
   const TorusModel model(initial);
-  const double huber = params.huber_sigma * sigma_m;
+  const double huber = params.huber_sigma;  // on the whitened residuals
   std::vector<double> sqrt_w(fit_points->size(), 1.0);
   TorusFunctor functor;
   functor.model = &model;
   functor.points = fit_points;
   functor.sqrt_w = &sqrt_w;
-  functor.origin = p_FS;
   const auto reweight = [&](const Eigen::VectorXd& x7) {
     const TorusSegmentPrimitive t = model.at(x7);
     for (std::size_t i = 0; i < fit_points->size(); ++i) {
-      const double res = std::abs(TorusFunctor::residual(t, p_FS, (*fit_points)[i]));
+      const RayPoint& p = (*fit_points)[i];
+      const double res = std::abs(TorusFunctor::residual_m(t, p)) / p.sigma_m;
       sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
     }
   };
@@ -361,16 +364,18 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
     x(6) = std::abs(x(6));
     return true;
   };
-  const auto weightedRms = [&](const Eigen::VectorXd& x) {
+  // RMS of the whitened residuals (in sigmas) of the fit points.
+  const auto rmsSigmas = [&](const Eigen::VectorXd& x) {
     const TorusSegmentPrimitive t = model.at(x);
     double ss = 0.0;
-    for (const auto& p : *fit_points) ss += std::pow(TorusFunctor::residual(t, p_FS, p), 2);
+    for (const RayPoint& p : *fit_points) {
+      ss += std::pow(TorusFunctor::residual_m(t, p) / p.sigma_m, 2);
+    }
     return std::sqrt(ss / static_cast<double>(fit_points->size()));
   };
-  const double rms_limit_m = params.max_rms_sigma * sigma_m;
   const auto plausible = [&](const Eigen::VectorXd& x) {
     return x(5) >= params.min_major_over_minor * x(6) &&
-           x(5) <= params.max_major_over_minor * x(6) && weightedRms(x) <= rms_limit_m;
+           x(5) <= params.max_major_over_minor * x(6) && rmsSigmas(x) <= params.max_rms_sigma;
   };
   Eigen::VectorXd x = model.start();
   const bool free_ok = solve(x);
@@ -392,7 +397,7 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
     Eigen::VectorXd restart = FixedMajorFunctor::expand(x6, initial.major_radius_m);
     if (restart.allFinite()) {
       reweight(restart);
-      if (solve(restart) && (!free_ok || weightedRms(restart) < weightedRms(x))) x = restart;
+      if (solve(restart) && (!free_ok || rmsSigmas(restart) < rmsSigmas(x))) x = restart;
     }
   }
   if (!x.allFinite()) return failFit("refinement diverged");
@@ -401,15 +406,18 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
   functor.points = &points;
   sqrt_w.assign(n, 1.0);
   double sum_sq = 0.0;
+  double sum_sq_whitened = 0.0;
   double wsum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double res = TorusFunctor::residual(out.torus, p_FS, points[i]);
+    const double res = TorusFunctor::residual_m(out.torus, points[i]);
     sum_sq += res * res;
-    const double a = std::abs(res);
+    const double a = std::abs(res) / points[i].sigma_m;
+    sum_sq_whitened += a * a;
     sqrt_w[i] = a <= huber ? 1.0 : std::sqrt(huber / a);
     wsum += sqrt_w[i] * sqrt_w[i];
   }
   out.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
+  const double rms_sigmas = std::sqrt(sum_sq_whitened / static_cast<double>(n));
   if (!std::isfinite(out.rms_m)) return failFit("refinement produced non-finite residuals");
   {
     Eigen::VectorXd f(static_cast<Eigen::Index>(n));
@@ -426,8 +434,8 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
   {
     const double mid = 0.5 * out.torus.sweep_rad;
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& p : points) {
-      const double a = angleAbout(out.torus, p, mid);
+    for (const RayPoint& p : points) {
+      const double a = angleAbout(out.torus, p.p_FP, mid);
       lo = std::min(lo, a);
       hi = std::max(hi, a);
     }
@@ -441,26 +449,38 @@ TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen:
                  "]";
     return out;
   }
-  // The sensor must see the outside of the tube (a concave channel is not a pipe).
+  // The sensors must see the outside of the tube (a concave channel is not a pipe): the points
+  // nearer to their own sensor than the centre line is, on average.
   double behind = 0.0;
-  for (const auto& p : points) {
-    const Eigen::Vector3d p_T = out.torus.X_FT.inverse() * p;
+  for (const RayPoint& p : points) {
+    const Eigen::Vector3d p_T = out.torus.X_FT.inverse() * p.p_FP;
     const double th = std::atan2(p_T.y(), p_T.x());
     const Eigen::Vector3d q_F =
         out.torus.X_FT * Eigen::Vector3d(big_r * std::cos(th), big_r * std::sin(th), 0.0);
-    behind += (p - p_FS).norm() - (q_F - p_FS).norm();
+    behind += (p.p_FP - p.p_FS).norm() - (q_F - p.p_FS).norm();
   }
   if (behind > 0) {
     out.reason = "points lie behind the tube's centre line (concave)";
     return out;
   }
-  if (out.rms_m > params.max_rms_sigma * sigma_m) {
-    out.reason = "torus does not explain the points: rms " + format(out.rms_m) + " m > " +
-                 format(params.max_rms_sigma) + " sigma (" + format(sigma_m) + " m)";
+  if (rms_sigmas > params.max_rms_sigma) {
+    out.reason = "torus does not explain the points: rms " + format(out.rms_m) + " m (" +
+                 format(rms_sigmas) + " sigma) > " + format(params.max_rms_sigma) + " sigma";
     return out;
   }
   out.ok = true;
   return out;
+}
+
+TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& p_FS,
+                        double sigma_m, const TorusSegmentPrimitive& initial,
+                        const TorusParams& params) {
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m), "fitTorus: sigma_m must be > 0, got ",
+                       sigma_m);
+  std::vector<RayPoint> rays;
+  rays.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) rays.push_back({p, p_FS, sigma_m});
+  return fitTorusAlongRays(rays, initial, params);
 }
 
 TorusSeed seedTorusFromElbow(const CylinderPrimitive& a, const CylinderPrimitive& b,

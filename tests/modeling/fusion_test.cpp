@@ -1,11 +1,12 @@
 // fuseViews on hand-made views: which cones and elbows of two views are one, and what the merged
-// primitive covers. (Cylinders, planes and spheres from scanned views: tests/e2e/multiview_test,
-// FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
+// primitive covers (an elbow: refit on both views' points). (Cylinders, planes and spheres from
+// scanned views: tests/e2e/multiview_test, FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
 #include "artisan/modeling/fusion.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <variant>
 
@@ -62,6 +63,30 @@ TorusSegmentPrimitive elbow(double from, double sweep) {
   return t;
 }
 
+/// Noise-free points of the truth elbow `truth` seen from `p_FS`, on the part of its arc from
+/// angle `from` over `sweep` (about truth's axis): the front-facing surface samples its own ray
+/// reaches first.
+std::vector<RayPoint> elbowSurface(const TorusSegmentPrimitive& truth, double from, double sweep,
+                                   const Eigen::Vector3d& p_FS) {
+  std::vector<RayPoint> out;
+  const double big_r = truth.major_radius_m, r = truth.minor_radius_m;
+  for (int i = 0; i <= 40; ++i) {
+    const double th = from + sweep * i / 40.0;
+    for (int k = 0; k < 48; ++k) {
+      const double ph = 2 * kPi * k / 48.0;
+      const Eigen::Vector3d n_T(std::cos(ph) * std::cos(th), std::cos(ph) * std::sin(th),
+                                std::sin(ph));
+      const Eigen::Vector3d q =
+          truth.X_FT * (Eigen::Vector3d(big_r * std::cos(th), big_r * std::sin(th), 0.0) + r * n_T);
+      if ((truth.X_FT.linear() * n_T).dot(p_FS - q) <= 0) continue;
+      const double rho = (q - p_FS).norm();
+      const TorusHit hit = torusHitRange(p_FS, (q - p_FS) / rho, truth);
+      if (hit.hit && std::abs(hit.range_m - rho) < 1e-6) out.push_back({q, p_FS, 0.005});
+    }
+  }
+  return out;
+}
+
 template <typename Shape>
 std::vector<const FusedPrimitive*> ofKind(const FusionResult& r) {
   std::vector<const FusedPrimitive*> out;
@@ -97,26 +122,44 @@ TEST(FuseViews, OneReducerSeenTwiceIsOneConeCoveringBothExtents) {
   EXPECT_NEAR(c.radius_max_end_m, 0.08 - 0.25 * 0.02 / 0.3, 1e-12);
 }
 
-TEST(FuseViews, OneElbowSeenTwiceIsOneTorusCoveringBothArcs) {
-  ViewModel a = view("a", Eigen::Vector3d(-3, 3, 1));
-  ViewModel b = view("b", Eigen::Vector3d(2, -2, 1));
-  add(a, "tor-1", elbow(0.0, 1.0), 80);
-  add(b, "tor-1", elbow(0.5, kPi / 2 - 0.5), 40);
+TEST(FuseViews, OneElbowSeenTwiceIsOneTorusRefitOnBothArcs) {
+  // A 90 degree elbow; view a sees its first 1.0 rad, view b the rest, each from its side.
+  const TorusSegmentPrimitive truth = elbow(0.0, kPi / 2);
+  ViewModel a = view("a", Eigen::Vector3d(2.5, 0.0, 3.0));
+  ViewModel b = view("b", Eigen::Vector3d(-1.0, 3.5, 3.0));
+  TorusSegmentPrimitive seen_a = elbow(0.0, 1.0), seen_b = elbow(0.5, kPi / 2 - 0.5);
+  // Each view's own fit a few millimetres off, as noise leaves it.
+  seen_a.minor_radius_m += 0.004;
+  seen_b.X_FT.translation().x() += 0.005;
+  add(a, "tor-1", seen_a, 0);
+  add(b, "tor-1", seen_b, 0);
+  a.support[0] = elbowSurface(truth, 0.0, 1.0, a.X_FS.translation());
+  b.support[0] = elbowSurface(truth, 0.5, kPi / 2 - 0.5, b.X_FS.translation());
+  a.primitives[0].point_count = a.support[0].size();
+  b.primitives[0].point_count = b.support[0].size();
+  ASSERT_GT(a.support[0].size(), 100u);
+  ASSERT_GT(b.support[0].size(), 60u);
   // The same centre and radii but bending in a perpendicular plane: another elbow.
   TorusSegmentPrimitive crossed = elbow(0.0, 1.0);
   crossed.X_FT.linear() = Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
   add(b, "tor-2", crossed, 30);
   const FusionResult r = fuseViews({a, b});
+  for (const std::string& note : r.notes) std::printf("note: %s\n", note.c_str());
   const auto tori = ofKind<TorusSegmentPrimitive>(r);
   ASSERT_EQ(tori.size(), 2u);
   const FusedPrimitive& merged = tori[0]->members.size() == 2 ? *tori[0] : *tori[1];
   ASSERT_EQ(merged.members.size(), 2u);
-  EXPECT_EQ(merged.primitive.point_count, 120u);
+  EXPECT_EQ(merged.primitive.point_count, a.support[0].size() + b.support[0].size());
   const auto& t = std::get<TorusSegmentPrimitive>(merged.primitive.shape);
-  EXPECT_NEAR(t.sweep_rad, kPi / 2, 1e-9);
-  // The arc still starts where a's did (angle 0 on a's x axis).
-  EXPECT_NEAR((t.X_FT.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((t.X_FT.translation() - Eigen::Vector3d(2, 3, 1)).norm(), 0.0, 1e-12);
+  // Refit on both views' points (noise-free): the truth over the whole arc, within what the
+  // fit's stopping tolerances leave (a's own fit was 4 mm off in the tube radius, b's 5 mm in
+  // the centre).
+  EXPECT_NEAR(t.minor_radius_m, 0.08, 0.0005);
+  EXPECT_NEAR(t.major_radius_m, 0.3, 0.0005);
+  EXPECT_LT((t.X_FT.translation() - truth.X_FT.translation()).norm(), 0.002);
+  EXPECT_NEAR(t.sweep_rad, kPi / 2, 0.01);
+  EXPECT_GT(std::abs(t.X_FT.linear().col(2).z()), std::cos(0.5 * kPi / 180));
+  EXPECT_LT(merged.primitive.fit_rms_m, 0.002);
 }
 
 TEST(FuseViews, BadTorusAngleOrSphereFractionIsAClearError) {

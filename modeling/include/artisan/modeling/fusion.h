@@ -20,12 +20,13 @@
 /// from the kept points (the union). Merged planes are
 /// a least-squares plane through all points (range noise is unbiased for a plane) with the
 /// convex outline of all points. Spheres (centres and radii within SphereParams::merge_fraction)
-/// are refit on all their points along each point's own ray (fitSphereAlongRays). Cones (their
-/// mean-radius cylinders one by sameCylinder, radii agreeing at each other's middle) and elbows
-/// (centres within the tube radius, bend planes parallel, radii agreeing) are merged into their
-/// best-supported member with the extent or arc grown over the others', not refit (their fits
-/// take one sensor origin). Boxes and quadric patches are passed through. A failed refit keeps
-/// the best-supported member (noted in `notes`).
+/// are refit on all their points along each point's own ray (fitSphereAlongRays), and so are
+/// elbows (centres within the tube radius, bend planes parallel, radii agreeing), from the
+/// best-supported one with its arc grown over the others' (fitTorusAlongRays). Cones (their
+/// mean-radius cylinders one by sameCylinder, radii agreeing at each other's middle) are merged
+/// into their best-supported member with the extent grown over the others', not refit (the
+/// cone fit takes one sensor origin). Boxes and quadric patches are passed through. A failed refit
+/// keeps the best-supported member (noted in `notes`).
 ///
 /// All views must share the frame F (scan files of a site are all in the site's frame; the
 /// simulator's in the world). Pose refinement is not done: poses are taken as known.
@@ -42,6 +43,7 @@
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/modeling/sphere.h"
+#include "artisan/modeling/torus.h"
 #include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
@@ -85,6 +87,8 @@ struct FusionParams {
   /// Elbows are one when their centres are within the larger tube radius and their bend
   /// planes within this angle (either orientation). (0, pi/2].
   double max_torus_normal_angle_rad = 15.0 * std::numbers::pi / 180.0;
+  /// A merged elbow is refit (fitTorusAlongRays) with these params.
+  TorusParams tori;
 };
 
 struct FusedPrimitive {

@@ -34,6 +34,7 @@
 
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/range_image.h"
+#include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
 
@@ -148,6 +149,13 @@ struct TorusFitResult {
 TorusFitResult fitTorus(const std::vector<Eigen::Vector3d>& points_F, const Eigen::Vector3d& p_FS,
                         double sigma_m, const TorusSegmentPrimitive& initial,
                         const TorusParams& params);
+
+/// The same fit on points of several views (multi-view fusion): each point along its own ray
+/// from its own sensor origin, its residual whitened by its own sigma_m; the RMS test is on the
+/// whitened residuals, the concavity test per point against its own sensor. fitTorus is this
+/// with one origin and one sigma. Throws artisan::Error on invalid params or sigma_m <= 0.
+TorusFitResult fitTorusAlongRays(const std::vector<RayPoint>& points,
+                                 const TorusSegmentPrimitive& initial, const TorusParams& params);
 
 /// The torus an elbow between cylinders `a` and `b` suggests: bend plane through both axes,
 /// minor radius their mean, the arc tangent to both axes at the mean distance of their near
