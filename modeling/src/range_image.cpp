@@ -544,9 +544,10 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
   const auto pairSigma = [&](std::size_t i, std::size_t j) {
     return per_pixel ? std::max(image.sigma_px[i], image.sigma_px[j]) : sigma_m;
   };
-  // The angle between the rays of each pixel and its neighbours k = 0..3 (k + 4 is the
-  // neighbour's k), once: both passes use it for every pair, from both sides.
-  std::vector<double> neighbour_angle(4 * image.size(), 0.0);
+  // Half the chord between the unit rays of each pixel and its neighbours k = 0..3 (k + 4 is
+  // the neighbour's k), once: both passes use it for every pair, from both sides. The angle
+  // itself (rayAngle: 2 asin of it) is needed only when its lower bound does not decide.
+  std::vector<float> neighbour_half_chord(4 * image.size(), 0.0f);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const std::size_t i = image.index(r, c);
@@ -556,22 +557,37 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
         const int cc = c + kDc[k];
         if (rr < 0 || rr >= h || cc < 0 || cc >= w) continue;
         const std::size_t j = image.index(rr, cc);
-        if (image.valid(j)) neighbour_angle[4 * i + k] = rayAngle(image.ray_F[i], image.ray_F[j]);
+        if (image.valid(j)) {
+          neighbour_half_chord[4 * i + k] =
+              std::min(1.0f, 0.5f * (image.ray_F[i] - image.ray_F[j]).norm());
+        }
       }
     }
   }
   // Neighbour k of pixel i is pixel j.
-  const auto angleTo = [&](std::size_t i, int k, std::size_t j) {
-    return k < 4 ? neighbour_angle[4 * i + k] : neighbour_angle[4 * j + k - 4];
+  const auto halfChordTo = [&](std::size_t i, int k, std::size_t j) {
+    return k < 4 ? neighbour_half_chord[4 * i + k] : neighbour_half_chord[4 * j + k - 4];
+  };
+  // |rj - ri| below the jump threshold at the angle 2 asin(half_chord) between the rays. That
+  // angle is >= 2 half_chord, and asinf is within an ulp (6e-8): at 2 half_chord (1 - 1e-6)
+  // the threshold is below the exact one (rounding is monotone), so a step below it is below
+  // the exact threshold too, without the arcsine (nearly every pair of one surface).
+  const auto belowJump = [&](double ri, double rj, float half_chord, double sigma) {
+    const double step_m = std::abs(rj - ri);
+    const double range_m = 0.5 * (ri + rj);
+    const auto threshold_m = [&](double angle_rad) {
+      return jumpThreshold_m(range_m, angle_rad, sigma, params.jump_spacing_factor,
+                             params.jump_sigma_factor);
+    };
+    return step_m < threshold_m(2.0 * half_chord * (1.0 - 1e-6)) ||
+           step_m < threshold_m(2.0 * std::asin(half_chord));
   };
   const auto same = [&](std::size_t i, int k, std::size_t j) {
     if (!image.valid(j)) return 0;  // 0 = no return
     const double ri = image.range_m[i];
     const double rj = image.range_m[j];
-    const double g = jumpThreshold_m(0.5 * (ri + rj), angleTo(i, k, j), pairSigma(i, j),
-                                     params.jump_spacing_factor, params.jump_sigma_factor);
-    if (std::abs(rj - ri) < g) return 1;  // same surface
-    return rj > ri ? 2 : 3;               // 2 = neighbour farther, 3 = neighbour nearer
+    if (belowJump(ri, rj, halfChordTo(i, k, j), pairSigma(i, j))) return 1;  // same surface
+    return rj > ri ? 2 : 3;  // 2 = neighbour farther, 3 = neighbour nearer
   };
 
   // Outliers and mixed pixels.
@@ -654,10 +670,8 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
           const int steps = std::max(std::abs(dr), std::abs(dc));
           // The centre always takes part; one step away the second term of the gate is 0.
           if (steps == 1) {
-            const double g = jumpThreshold_m(
-                0.5 * (ri + rj), angleTo(i, offset_neighbour[static_cast<std::size_t>(offset)], j),
-                pairSigma(i, j), params.jump_spacing_factor, params.jump_sigma_factor);
-            if (std::abs(rj - ri) >= g) continue;
+            const int k = offset_neighbour[static_cast<std::size_t>(offset)];
+            if (!belowJump(ri, rj, halfChordTo(i, k, j), pairSigma(i, j))) continue;
           } else if (steps > 1) {
             const double angle = rayAngle(image.ray_F[i], image.ray_F[j]);
             const double g = jumpThreshold_m(0.5 * (ri + rj), angle, pairSigma(i, j),
