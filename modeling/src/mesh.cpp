@@ -52,12 +52,20 @@ GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& pa
         if (rr < 0 || rr >= h || cc < 0 || cc >= w) continue;
         const std::size_t j = mesh.index(rr, cc);
         if (!mesh.vertex(j)) continue;
-        const double angle =
-            2.0 * std::asin(std::min(1.0f, 0.5f * (image.ray_F[i] - image.ray_F[j]).norm()));
+        const float half_chord = std::min(1.0f, 0.5f * (image.ray_F[i] - image.ray_F[j]).norm());
         const double range = 0.5 * (image.range_m[i] + image.range_m[j]);
-        const double threshold = params.spacing_factor * range * angle +
-                                 params.sigma_factor * std::max(mesh.sigmaAt(i), mesh.sigmaAt(j));
-        if ((mesh.p_FP[i] - mesh.p_FP[j]).norm() < threshold) {
+        const double noise_m = params.sigma_factor * std::max(mesh.sigmaAt(i), mesh.sigmaAt(j));
+        const auto threshold_m = [&](double angle_rad) {
+          return params.spacing_factor * range * angle_rad + noise_m;
+        };
+        const double distance_m = (mesh.p_FP[i] - mesh.p_FP[j]).norm();
+        // The angle between the rays is 2 asin(half_chord) >= 2 half_chord; asinf is within an
+        // ulp (6e-8), so 2 half_chord (1 - 1e-6) is below the angle as computed, and rounding
+        // is monotone: a pair closer than the threshold at that angle is linked, the arcsine
+        // unneeded (nearly every pair of one surface). The others take the exact test.
+        const bool link = distance_m < threshold_m(2.0 * half_chord * (1.0 - 1e-6)) ||
+                          distance_m < threshold_m(2.0 * std::asin(half_chord));
+        if (link) {
           mesh.links[i] |= static_cast<std::uint8_t>(1U << k);
           mesh.links[j] |= static_cast<std::uint8_t>(1U << (k + 4));
         }
