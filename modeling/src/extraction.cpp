@@ -640,9 +640,14 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     std::nth_element(scales.begin(),
                      scales.begin() + static_cast<std::ptrdiff_t>(scales.size() / 2), scales.end());
     const double scale = scales[scales.size() / 2];
-    const double region_sigma_m = scale * sigma_m;
-    const double region_vertex_sigma_m = scale * mesh.vertex_sigma_m;
-    const double region_raw_sigma_m = scale * unsmoothed_sigma_m;
+    // Correlated error (GridMesh::waviness_rms_m2) adds to every model's residuals: each
+    // test's noise includes it.
+    const auto withWaviness = [&](double sigma) {
+      return mesh.waviness_rms_m2 > 0.0 ? std::sqrt(sigma * sigma + mesh.waviness_rms_m2) : sigma;
+    };
+    const double region_sigma_m = scale * withWaviness(sigma_m);
+    const double region_vertex_sigma_m = scale * withWaviness(mesh.vertex_sigma_m);
+    const double region_raw_sigma_m = scale * withWaviness(unsmoothed_sigma_m);
     region_noise_m[k] = use_raw ? region_raw_sigma_m : region_vertex_sigma_m;
     PlaneMoments pm;
     const Eigen::Vector3d first = pts.front();

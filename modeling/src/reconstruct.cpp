@@ -109,6 +109,9 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.timings.push_back(clock.lap("spatial smoothing"));
   throwIfCancelled("modeling (after spatial smoothing)");
   out.mesh = buildMesh(out.smoothed, out.sigma_m, params.mesh);
+  out.waviness = estimateWaviness(out.mesh, params.waviness);
+  out.mesh.waviness_m2 = out.waviness.excess_m2;
+  out.mesh.waviness_rms_m2 = out.waviness.rms_m2;
   for (std::size_t i = 0; i < out.mesh.size(); ++i) out.mesh_vertices += out.mesh.vertex(i);
   out.mesh_edges = out.mesh.edgeCount();
   out.timings.push_back(clock.lap("mesh"));

@@ -356,8 +356,13 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     }
     m.error = unionFitError(m, MergeRegion{});
   }
+  // Correlated error (GridMesh::waviness_m2): two patches of one plane raise E by about
+  // (sigma^2 + n_small v) chi^2_3, so E_T is compared with the threshold in those units (the
+  // queue orders by the scaled cost; v = 0 leaves it E_T).
+  const double wavy = mesh.waviness_m2 / std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
   const auto cost = [&](int a, int b) {
-    return unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
+    const double e = unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
+    return wavy > 0.0 ? e / (1.0 + wavy * std::min(regions[a].w, regions[b].w)) : e;
   };
 
   // One entry per mesh edge, all at versions 0: a sorted stream, merged on the fly with the
@@ -591,6 +596,9 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   ARTISAN_THROW_UNLESS(params.merge_threshold_sigma2 > 0.0,
                        "quadric segmentation: merge_threshold_sigma2 must be > 0, got ",
                        params.merge_threshold_sigma2);
+  ARTISAN_THROW_UNLESS(params.waviness_threshold_sigma2 > 0.0,
+                       "quadric segmentation: waviness_threshold_sigma2 must be > 0, got ",
+                       params.waviness_threshold_sigma2);
   ARTISAN_THROW_UNLESS(params.max_boundary_normal_angle_rad > 0.0 &&
                            params.max_boundary_normal_angle_rad <= 1.5707963267948966,
                        "quadric segmentation: max_boundary_normal_angle_rad must be in (0, pi/2], "
@@ -607,6 +615,13 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   const int w = mesh.width;
   const int np = static_cast<int>(planar.regions.size());
   const double sigma2 = std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
+  const double wavy =
+      mesh.waviness_m2 / sigma2 * params.waviness_threshold_sigma2 / params.merge_threshold_sigma2;
+  // A plane's RMS sees the vertices' noise and the surfaces' correlated error.
+  const double flat_sigma_m =
+      mesh.waviness_rms_m2 > 0.0
+          ? std::sqrt(mesh.vertex_sigma_m * mesh.vertex_sigma_m + mesh.waviness_rms_m2)
+          : mesh.vertex_sigma_m;
 
   // Shared moment frame: centroid and RMS extent of all vertices.
   MomentFrame frame;
@@ -645,7 +660,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
     error[k] = params.normalization == QuadricNormalization::kTaubin
                    ? region.plane.sum_sq_m2
                    : qm[k].fitError(frame, params.normalization);
-    flat[k] = region.rms_m <= params.flat_rms_sigma * mesh.vertex_sigma_m;
+    flat[k] = region.rms_m <= params.flat_rms_sigma * flat_sigma_m;
     in_graph[k] = true;
   }
 
@@ -699,8 +714,11 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
     // Far points of a range-dependent sensor weigh less than 1: a union whose weight is below
     // a quadric's 9 parameters has no defined fit error.
     if (qm[a].n + qm[b].n < 9.0) return;
-    const double e = (qm[a] + qm[b]).fitError(frame, params.normalization);
-    queue.push({e - error[a] - error[b], a, b, version[a], version[b]});
+    const double e = (qm[a] + qm[b]).fitError(frame, params.normalization) - error[a] - error[b];
+    // Correlated error raises E_T with the patches' size, as in segmentPlanes: allowed
+    // merge_threshold_sigma2 sigma^2 + waviness_threshold_sigma2 n_small v.
+    queue.push({wavy > 0.0 ? e / (1.0 + wavy * std::min(qm[a].n, qm[b].n)) : e, a, b, version[a],
+                version[b]});
   };
   for (const auto& [key, b] : boundaries) pushLink(key.first, key.second, b);
   const double threshold = params.merge_threshold_sigma2 * sigma2;
@@ -749,7 +767,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
     if (!region.flat || region.planar_regions.size() < 2) continue;
     PlaneMoments sum;
     for (int k : region.planar_regions) sum += planar.regions[k].moments;
-    region.flat = std::sqrt(sum.fitError() / sum.w) <= params.flat_rms_sigma * mesh.vertex_sigma_m;
+    region.flat = std::sqrt(sum.fitError() / sum.w) <= params.flat_rms_sigma * flat_sigma_m;
   }
   out.labels.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {

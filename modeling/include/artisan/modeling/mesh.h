@@ -48,6 +48,14 @@ struct GridMesh {
   /// Range-dependent sensors: per vertex, the averaged image's noise at that pixel, metres
   /// (RangeImage::sigma_px); empty = sigma_m everywhere.
   std::vector<float> sigma_px;
+  /// Correlated error of the surfaces at the scale of regions (waviness.h): the excess variance
+  /// per point (weight 1) of a region's plane over the white noise, m^2. 0 (default, and for
+  /// white noise) leaves the segmentation's tests as they are; reconstruct sets it from
+  /// estimateWaviness.
+  double waviness_m2 = 0.0;
+  /// ... and what it adds to the mean square distance of a region's points from its plane (or
+  /// any smooth model of it), m^2 at weight 1 (Waviness::rms_m2); 0 = none.
+  double waviness_rms_m2 = 0.0;
 
   /// Noise of vertex i's averaged range, metres.
   [[nodiscard]] double sigmaAt(std::size_t i) const {

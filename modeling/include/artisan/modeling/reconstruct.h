@@ -17,6 +17,7 @@
 #include "artisan/modeling/segmentation.h"
 #include "artisan/modeling/support.h"
 #include "artisan/modeling/torus.h"
+#include "artisan/modeling/waviness.h"
 
 namespace artisan::modeling {
 
@@ -33,6 +34,9 @@ struct ReconstructionParams {
   bool range_dependent_noise = true;
   SpatialSmoothingParams smoothing;
   MeshParams mesh;
+  /// The surfaces' correlated error at the scale of regions, measured on the mesh
+  /// (GridMesh::waviness_m2), which the segmentation's tests then allow for.
+  WavinessParams waviness;
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
@@ -66,6 +70,7 @@ struct ModelResult {
   /// The noise estimate's range bands (empty when sigma was given).
   std::vector<double> noise_band_range_m;
   std::vector<double> noise_band_sigma_m;
+  Waviness waviness;  ///< the mesh's measured waviness (excess_m2 0: none, or disabled)
   std::size_t mesh_vertices = 0;
   std::size_t mesh_edges = 0;
   std::size_t planar_regions = 0;

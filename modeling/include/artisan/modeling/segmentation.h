@@ -67,6 +67,14 @@ struct QuadricSegmentationParams {
   /// Stop merging quadric patches when the smallest E_T (Taubin error, approximately m^2)
   /// exceeds this many sigma^2. Range > 0.
   double merge_threshold_sigma2 = 40.0;
+  /// With correlated error (GridMesh::waviness_m2 = v > 0): a merge is allowed up to
+  /// merge_threshold_sigma2 sigma^2 + waviness_threshold_sigma2 n_small v, n_small the smaller
+  /// patch's weight. Range > 0. Default 16, the planar stage's threshold: the waviness part of
+  /// E_T has the same distribution in both stages (the patches' planes are off by it), while
+  /// the 40 above allows for a Taubin quadric's error on white noise. Measured on the PCL
+  /// stereo mug: 40 joins the mug's inside, seen over the rim along a smeared depth edge, to its
+  /// outside; 16 keeps them apart.
+  double waviness_threshold_sigma2 = 16.0;
   /// Boundary test 1, normal continuity: at each mesh edge of the shared boundary, the normals
   /// of the two sides (each fitted to its own patch's points within the window below) must
   /// differ by less than this angle, for at least half of the edges. Radians, (0, pi/2].
