@@ -19,6 +19,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // PROVENANCE.md of pcl-table-mug-stereo: the published table plane and the mug's radius.
 const Eigen::Vector3d kTableNormal = Eigen::Vector3d(-0.0161854, 0.837724, 0.545855).normalized();
+const double kTableOffsetM = 0.528787 / Eigen::Vector3d(-0.0161854, 0.837724, 0.545855).norm();
 constexpr double kMugRadiusM = 0.0395;
 constexpr double kMugRadiusTolM = 0.004;     // the suggested score
 constexpr double kMugAxisTolRad = 5 * kDeg;  // a mug stands upright on the table
@@ -40,16 +41,20 @@ void print(const ModelResult& r) {
   for (const auto& t : r.timings) std::printf("  %s: %.0f ms\n", t.stage.c_str(), t.seconds * 1e3);
 }
 
-// TARGET NOT MET (issue 5): measured on the committed chain (session 2): table plane 2.96 deg
-// off (target 1 deg; 1.08 deg was measured in session 1); 12 cylinders (21 before the corner
-// test), the mug split in two
-// (r 4.7-4.8 cm, one axis 4.4 deg from the table normal) instead of one of r 0.0395 m. The false
-// ones are stereo ripples and smeared depth edges fitted on 0.5-1 rad arcs. Enable when it passes.
+// TARGET NOT MET (issue 5). Before the waviness estimate (modeling/waviness.h): table plane
+// 2.96 deg off (its largest region 849 points), 12 cylinders, none of them the mug. With it
+// (v = 0.79 sigma^2 per point, sigma 0.47 mm): the table is one plane of 121.7k points, 0.02 deg
+// off, offset 0.2 mm off; the mug is one cylinder, r 0.0429 m (target 0.0395 +- 0.004), axis
+// 0.8 deg from the table normal, its handle not a cylinder; but 3 false cylinders remain
+// (r 3.2-6.7 cm, 175-463 points): ripples of the back wall at 2.0-2.5 m, whose correlated error
+// relative to its noise is larger than the table's (one waviness figure serves the image).
+// Enable when it passes.
 TEST(RealScans, DISABLED_TableAndMug) {
   const auto file = kRealScans / "pcl-table-mug-stereo" / "table_scene_mug_stereo_textured.pcd";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
   const ModelResult r = reconstruct({readPcd(file)}, {});
-  std::printf("table-mug: sigma %.4f m\n", r.sigma_m);
+  std::printf("table-mug: sigma %.4f m, waviness %.3f sigma^2 per point (%zu block pairs)\n",
+              r.sigma_m, r.waviness.excess_m2 / (r.sigma_m * r.sigma_m), r.waviness.pairs);
   print(r);
   const PlanePrimitive* table = nullptr;
   std::size_t table_points = 0;
@@ -69,6 +74,9 @@ TEST(RealScans, DISABLED_TableAndMug) {
   }
   ASSERT_NE(table, nullptr) << "the table plane";
   EXPECT_LT(std::acos(std::min(1.0, std::abs(table->normal_F.dot(kTableNormal)))), 1 * kDeg);
+  // n.p = offset with the normal towards the sensor; the published n.p + d = 0.
+  const double offset = table->normal_F.dot(kTableNormal) > 0 ? table->offset_m : -table->offset_m;
+  EXPECT_NEAR(offset, kTableOffsetM, 0.005) << "the suggested score: |delta d| < 5 mm";
   EXPECT_EQ(n_cyl, 1) << "one cylinder: the mug (its handle is not a pipe)";
   ASSERT_NE(mug, nullptr);
   EXPECT_NEAR(mug->radius_m, kMugRadiusM, kMugRadiusTolM);
