@@ -195,7 +195,7 @@ TEST(TorusFit, NoisyElbowsMinorRadiusBiasAndIntervalCoverage) {
       // A fit that ends in a wrong minimum is rejected by its own tests (a result, not a
       // wrong answer). clang's ASan build met one in 100 before fitTorus restarted such fits
       // with the major radius held (trial 11: rms 2.8 cm at 5 mm noise; its floating point
-      // draws other trials than gcc's); with the restart, 2 of 900 trials on seeds 12-14
+      // draws other trials than gcc's); with the restart, 3 of 900 trials on seeds 12-14
       // (6 without it). Counted and bounded below, not taken into the statistics.
       ++rejected;
       std::printf("trial %d rejected: %s\n", k, fit.reason.c_str());
