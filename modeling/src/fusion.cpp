@@ -83,7 +83,7 @@ bool sameCone(const ConePrimitive& a, const ConePrimitive& b, const FusionParams
     return c.radiusAt((q - c.axis_point_F).dot(c.axis_direction_F));
   };
   const double tol = p.cylinders.max_radius_difference_m;
-  return std::abs(radiusAtPoint(a, middle(b)) - radiusAtPoint(b, middle(a))) <= tol &&
+  return std::abs(radiusAtPoint(a, middle(b)) - radiusAtPoint(b, middle(b))) <= tol &&
          std::abs(radiusAtPoint(a, middle(a)) - radiusAtPoint(b, middle(a))) <= tol;
 }
 
