@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 
 namespace artisan {
@@ -28,9 +29,7 @@ int countFiles(const fs::path& dir) {
 }
 
 TEST(AtomicFile, WritesReplacesAndCleansUpOnFailure) {
-  const fs::path dir = fs::temp_directory_path() / ("artisan_atomic_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = artisan::test_files::scratchDir("atomic", "writes");
   const fs::path path = dir / "out.txt";
   writeFileAtomically(path, "first");
   EXPECT_EQ(slurp(path), "first");

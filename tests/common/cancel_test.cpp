@@ -12,6 +12,7 @@
 #include <limits>
 #include <thread>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/common/output_guard.h"
 
@@ -71,9 +72,9 @@ TEST_F(Cancel, ZeroOrInfiniteLimitMeansNoneAndNaNIsRefused) {
   EXPECT_THROW(setTimeLimit(std::nan("")), Error);
 }
 
+/// A folder name of this process's own, not yet made (the guard under test makes it).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_guard_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = artisan::test_files::scratchDir("guard", name);
   fs::remove_all(dir);
   return dir;
 }

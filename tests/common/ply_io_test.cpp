@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
 
@@ -20,8 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("artisan_ply_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const fs::path dir = artisan::test_files::scratchDir("ply", "io");
   return dir / name;
 }
 

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 
 namespace artisan {
@@ -12,8 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(Png, GrayAndRgbRoundTrip) {
-  const fs::path dir = fs::temp_directory_path() / ("artisan_png_" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const fs::path dir = artisan::test_files::scratchDir("png", "gray_rgb");
   constexpr int kWidth = 5, kHeight = 3;
   std::vector<std::uint8_t> gray(kWidth * kHeight), rgb(kWidth * kHeight * 3);
   for (std::size_t i = 0; i < gray.size(); ++i) gray[i] = static_cast<std::uint8_t>(i * 17);
@@ -42,9 +42,7 @@ namespace artisan {
 namespace {
 
 TEST(Pgm, SixteenBitRoundTripAndTruncation) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("artisan_pgm_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = artisan::test_files::scratchDir("pgm", "sixteen_bit");
   const std::vector<std::uint16_t> values = {0, 1, 255, 256, 65535, 12345};
   writePgm16(dir / "l.pgm", 3, 2, values);
   const Pgm16 back = readPgm(dir / "l.pgm");

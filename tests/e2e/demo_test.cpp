@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/planning/path_io.h"
 #include "artisan/twin/world_model.h"
 
@@ -25,8 +26,7 @@ int run(const std::string& args) {
 /// A new empty folder of this process's own (ctest runs each test in its own process, in
 /// parallel: folders must not be shared).
 fs::path freshDir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("artisan_e2e_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = artisan::test_files::scratchDir("e2e", name);
   fs::remove_all(dir);
   return dir;
 }

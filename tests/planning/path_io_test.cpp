@@ -7,6 +7,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/planning/robot_model.h"
 
@@ -27,10 +28,7 @@ Path samplePath() {
 }
 
 std::filesystem::path scratchDir() {
-  const auto dir =
-      std::filesystem::temp_directory_path() /
-      ("artisan_path_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  std::filesystem::create_directories(dir);
+  static const auto dir = artisan::test_files::scratchDir("path_io", "files");
   return dir;
 }
 

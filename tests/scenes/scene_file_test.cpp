@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/scenes/geometry.h"
 
@@ -23,10 +24,7 @@ const fs::path kSourceDir = ARTISAN_SOURCE_DIR;
 
 /// A fresh scratch directory per test (no shared state between tests).
 fs::path scratchDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("artisan-scene-file-test-" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return artisan::test_files::scratchDir("scene_file", name);
 }
 
 std::string header() { return "format: artisan-scene\nversion: 1\nname: t\n"; }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <numeric>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/common/pcd_io.h"
 #include "artisan/common/pgm.h"
@@ -525,9 +526,7 @@ TEST(Scanner, SaveFrameWritesPcdAndPictures) {
   const Scene scene = clutteredScene();
   const ScannerParams params;
   const SimulatedFrame frame = Scanner(scene, params).scanFrame(Eigen::Isometry3d::Identity(), 8);
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("artisan_sensorsim_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const std::filesystem::path dir = artisan::test_files::scratchDir("sensorsim", "save");
   const FrameFiles files = saveFrame(dir, "frame-000", frame, params);
   const OrganizedScan back = readPcd(files.pcd);
   EXPECT_EQ(
