@@ -21,6 +21,9 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
   ARTISAN_THROW_UNLESS(params.extent_growth_radii >= 0,
                        "support refinement: extent_growth_radii must be >= 0, got ",
                        params.extent_growth_radii);
+  ARTISAN_THROW_UNLESS(params.max_radius_ratio > 1,
+                       "support refinement: max_radius_ratio must be > 1, got ",
+                       params.max_radius_ratio);
   ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
                        "support refinement: sigma_m must be > 0, got ", sigma_m);
   std::vector<SupportRefinement> out;
@@ -121,6 +124,8 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
       }
       AlongRayCylinderFit fit = fitCylinderAlongRays(support, model, params.fit);
       if (!fit.ok) break;
+      const double ratio = fit.cylinder.radius_m / report.radius_before_m;
+      if (!(ratio <= params.max_radius_ratio && ratio * params.max_radius_ratio >= 1.0)) break;
       model = fit.cylinder;
       best = std::move(fit);
       best_support = support.size();

@@ -93,6 +93,37 @@ TEST(SupportRefinement, ACylinderWithNothingUnderItIsKeptAsItWas) {
   EXPECT_EQ(std::get<CylinderPrimitive>(prims[0].shape).axis_point_F, c.axis_point_F);
 }
 
+// A "cylinder" whose front lies in the flat background wall (a false candidate): its support is
+// the wall, and the refit flattens it into a cylinder metres wide. The refit is not kept.
+TEST(SupportRefinement, ARefitThatLosesThePipeIsNotKept) {
+  const RangeImage image = averagedTestbed(1);
+  CylinderPrimitive c;
+  c.axis_direction_F = Eigen::Vector3d::UnitZ();
+  c.radius_m = 0.05;
+  c.axis_point_F = Eigen::Vector3d(6.0 + c.radius_m, -1.0, 0.3);
+  c.extent_min_m = -0.3;
+  c.extent_max_m = 0.3;
+  Primitive p;
+  p.id = "cyl-1";
+  p.shape = c;
+  p.point_count = 60;
+  SupportRefinementParams unguarded;
+  unguarded.max_radius_ratio = 1e9;
+  std::vector<Primitive> loose{p};
+  const auto drift = refineCylinderSupport(loose, image, 0.015, unguarded);
+  ASSERT_EQ(drift.size(), 1u);
+  std::printf("unguarded: refit %d, radius %.3f m -> %.3f m\n", drift[0].refit,
+              drift[0].radius_before_m, drift[0].radius_after_m);
+  ASSERT_TRUE(drift[0].refit && drift[0].radius_after_m > 2 * c.radius_m)
+      << "the case no longer drifts: the test shows nothing";
+  std::vector<Primitive> prims{p};
+  const auto report = refineCylinderSupport(prims, image, 0.015, {});
+  ASSERT_EQ(report.size(), 1u);
+  const double r = std::get<CylinderPrimitive>(prims[0].shape).radius_m;
+  EXPECT_LE(r, 2 * c.radius_m);
+  EXPECT_GE(r, 0.5 * c.radius_m);
+}
+
 TEST(SupportRefinement, BadParamsAreErrors) {
   const RangeImage image = averagedTestbed(1);
   std::vector<Primitive> prims{biasedPipeB()};
@@ -104,6 +135,9 @@ TEST(SupportRefinement, BadParamsAreErrors) {
   EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
   p = {};
   p.min_support_fraction = 1.5;
+  EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
+  p = {};
+  p.max_radius_ratio = 1.0;
   EXPECT_THROW(refineCylinderSupport(prims, image, 0.015, p), Error);
   EXPECT_THROW(refineCylinderSupport(prims, image, std::nan(""), {}), Error);
   EXPECT_THROW(refineCylinderSupport(prims, image, -1.0, {}), Error);

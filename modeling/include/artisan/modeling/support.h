@@ -43,6 +43,10 @@ struct SupportRefinementParams {
   /// ... but only for pipes of at least this many bands' radius (6 footprints across by
   /// default); thinner ones keep their silhouette rays in every round. >= 0.
   double min_banded_radius_px = 3.0;
+  /// A refit whose radius differs from the extracted cylinder's by more than this factor
+  /// (either way) has lost the pipe (its support a flat patch, its radius tens of metres) and
+  /// is not kept. > 1. Default 2.
+  double max_radius_ratio = 2.0;
   AlongRayFitParams fit;
 };
 
