@@ -19,7 +19,8 @@ namespace {
 
 /// A pinhole camera (1.5 mrad pixels) 1 m in front of a plane tilted 40 deg, range noise
 /// sigma plus ripples of `ripple_m` amplitude and a 24-pixel wavelength along the rows.
-GridMesh planeMesh(double sigma_m, double ripple_m, unsigned seed) {
+/// The far half (rows from h / 2, the plane tilts away downwards) has `far_ripple_m` instead.
+GridMesh planeMesh(double sigma_m, double ripple_m, unsigned seed, double far_ripple_m = -1.0) {
   const int w = 160;
   const int h = 120;
   RangeImage image;
@@ -35,7 +36,8 @@ GridMesh planeMesh(double sigma_m, double ripple_m, unsigned seed) {
       const Eigen::Vector3d ray =
           Eigen::Vector3d(1.5e-3 * (c - w / 2), 1.5e-3 * (r - h / 2), 1.0).normalized();
       const double range = -1.0 / ray.dot(n);  // plane n.p = -1
-      const double ripple = ripple_m * std::sin(2 * std::numbers::pi * r / 24.0) *
+      const double amplitude = far_ripple_m >= 0.0 && r >= h / 2 ? far_ripple_m : ripple_m;
+      const double ripple = amplitude * std::sin(2 * std::numbers::pi * r / 24.0) *
                             std::cos(2 * std::numbers::pi * c / 30.0);
       image.ray_F[image.index(r, c)] = ray.cast<float>();
       image.range_m[image.index(r, c)] = static_cast<float>(range + ripple + noise(rng));
@@ -80,6 +82,36 @@ TEST(Waviness, RipplesAreMeasuredAndMerged) {
   EXPECT_GT(wavy, 9 * mesh.size() / 10);
 }
 
+TEST(Waviness, WhiteNoiseHasNoBands) {
+  const Waviness w = estimateWaviness(planeMesh(0.0005, 0.0, 1), WavinessParams{});
+  EXPECT_TRUE(w.band_range_m.empty());
+  EXPECT_EQ(w.excessAt(1.0), 0.0);
+}
+
+TEST(Waviness, FarRipplesGetTheirOwnBand) {
+  // Ripples of 1 sigma on the near half, 4 sigma on the far half: the image's median lies
+  // between the two; the far band measures the far half's own, the near band is floored at
+  // the image's.
+  const double sigma = 0.0005;
+  const GridMesh mesh = planeMesh(sigma, 1 * sigma, 4, 4 * sigma);
+  const Waviness w = estimateWaviness(mesh, WavinessParams{});
+  const Waviness far = estimateWaviness(planeMesh(sigma, 4 * sigma, 4), WavinessParams{});
+  std::printf("v image %.3f, far band %.3f, a 4-sigma plane %.3f sigma^2 (%zu bands)\n",
+              w.excess_m2 / (sigma * sigma),
+              w.band_excess_m2.empty() ? 0.0 : w.band_excess_m2.back() / (sigma * sigma),
+              far.excess_m2 / (sigma * sigma), w.band_range_m.size());
+  ASSERT_GE(w.band_range_m.size(), 2u);
+  EXPECT_GT(w.excess_m2, 0.0);
+  EXPECT_TRUE(std::is_sorted(w.band_range_m.begin(), w.band_range_m.end()));
+  for (const double v : w.band_excess_m2) EXPECT_GE(v, w.excess_m2);
+  EXPECT_GT(w.band_excess_m2.back(), 1.5 * w.excess_m2);
+  EXPECT_EQ(w.excessAt(0.0), w.band_excess_m2.front());
+  EXPECT_EQ(w.excessAt(100.0), w.band_excess_m2.back());
+  WavinessParams one;
+  one.max_bands = 1;
+  EXPECT_TRUE(estimateWaviness(mesh, one).band_range_m.empty());
+}
+
 TEST(Waviness, RejectsBadParameters) {
   const GridMesh mesh = planeMesh(0.001, 0.0, 3);
   WavinessParams p;
@@ -87,6 +119,12 @@ TEST(Waviness, RejectsBadParameters) {
   EXPECT_THROW(estimateWaviness(mesh, p), Error);
   p.block_px = 0;
   EXPECT_EQ(estimateWaviness(mesh, p).excess_m2, 0.0);
+  p = WavinessParams{};
+  p.max_bands = 0;
+  EXPECT_THROW(estimateWaviness(mesh, p), Error);
+  p = WavinessParams{};
+  p.min_pairs_per_band = p.min_pairs - 1;
+  EXPECT_THROW(estimateWaviness(mesh, p), Error);
 }
 
 }  // namespace
