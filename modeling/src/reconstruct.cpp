@@ -112,6 +112,14 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.waviness = estimateWaviness(out.mesh, params.waviness);
   out.mesh.waviness_m2 = out.waviness.excess_m2;
   out.mesh.waviness_rms_m2 = out.waviness.rms_m2;
+  if (!out.waviness.band_range_m.empty()) {
+    out.mesh.waviness_px.assign(out.mesh.size(), 0.0F);
+    for (std::size_t i = 0; i < out.mesh.size(); ++i) {
+      if (!out.mesh.vertex(i)) continue;
+      out.mesh.waviness_px[i] =
+          static_cast<float>(out.waviness.excessAt((out.mesh.p_FP[i] - out.mesh.p_FS).norm()));
+    }
+  }
   for (std::size_t i = 0; i < out.mesh.size(); ++i) out.mesh_vertices += out.mesh.vertex(i);
   out.mesh_edges = out.mesh.edgeCount();
   out.timings.push_back(clock.lap("mesh"));

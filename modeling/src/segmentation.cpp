@@ -296,6 +296,9 @@ struct PlanarWorkspace {
   std::vector<int> compact;
   std::vector<Eigen::Vector3d> local;  ///< vertex minus the reference point
   std::vector<double> vertex_weight;   ///< GridMesh::weight
+  /// Range-dependent waviness (GridMesh::waviness_px): per region, the sum of its points'
+  /// weight times their excess, in sigma_m^2 (the weight-1 excess of the whole region).
+  std::vector<double> excess;
 };
 
 }  // namespace
@@ -358,10 +361,36 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   }
   // Correlated error (GridMesh::waviness_m2): two patches of one plane raise E by about
   // (sigma^2 + n_small v) chi^2_3, so E_T is compared with the threshold in those units (the
-  // queue orders by the scaled cost; v = 0 leaves it E_T).
-  const double wavy = mesh.waviness_m2 / std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
+  // queue orders by the scaled cost; v = 0 leaves it E_T). With a per-vertex v
+  // (GridMesh::waviness_px), n_small v is the smaller patch's sum of weight times v.
+  const double sigma2 = std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
+  const double wavy = mesh.waviness_m2 / sigma2;
+  const bool wavy_px = wavy > 0.0 && mesh.waviness_px.size() == n;
+  std::vector<double>& excess = ws.excess;
+  excess.clear();
+  if (wavy_px) {
+    excess.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!mesh.vertex(i)) continue;
+      const int r = static_cast<int>(i) / w;
+      const int c = static_cast<int>(i) % w;
+      const double weight = 1.0 / (1.0 + std::popcount(mesh.links[i]));
+      double sum = vertex_weight[i] * mesh.wavinessAt(i);
+      for (int k = 0; k < 8; ++k) {
+        if (mesh.linked(i, k)) {
+          const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
+          sum += vertex_weight[j] * mesh.wavinessAt(j);
+        }
+      }
+      excess[i] = weight * sum / sigma2;
+    }
+  }
   const auto cost = [&](int a, int b) {
     const double e = unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
+    if (wavy_px) {
+      const int small = regions[a].w <= regions[b].w ? a : b;
+      return e / (1.0 + excess[static_cast<std::size_t>(small)]);
+    }
     return wavy > 0.0 ? e / (1.0 + wavy * std::min(regions[a].w, regions[b].w)) : e;
   };
 
@@ -506,6 +535,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int keep = regions[ra].w >= regions[rb].w ? ra : rb;
     const int drop = keep == ra ? rb : ra;
     regions[keep].absorb(regions[drop]);
+    if (wavy_px) excess[static_cast<std::size_t>(keep)] += excess[static_cast<std::size_t>(drop)];
     regions[keep].error = unionFitError(regions[keep], MergeRegion{});
     regions[keep].pair_partner.fill(-1);
     regions[keep].pairs_overflowed = 0;
@@ -643,6 +673,11 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   }
 
   std::vector<QuadricMoments> qm(static_cast<std::size_t>(np));
+  // The image's v (GridMesh::waviness_m2) even where the mesh has a per-vertex one
+  // (waviness_px, which segmentPlanes uses): a larger allowance here joins curved patches into
+  // quadrics. Measured: the far band's v here too turns a patch of the Kinect floor sequence at
+  // 1.24 m into a false cylinder (r 8.5 cm), while the stereo wall needs it only in the planar
+  // stage (its planes come out whole and take the ripples in).
   for (std::size_t i = 0; i < n; ++i) {
     const int label = planar.labels[i];
     if (label < 0 || planar.regions[label].count < params.min_patch_points) continue;

@@ -53,10 +53,20 @@ struct GridMesh {
   /// white noise) leaves the segmentation's tests as they are; reconstruct sets it from
   /// estimateWaviness.
   double waviness_m2 = 0.0;
+  /// Range-dependent correlated error: per vertex, the excess at its range (Waviness::excessAt),
+  /// m^2 at weight 1; empty = waviness_m2 everywhere. Only read when waviness_m2 > 0, and only
+  /// by segmentPlanes (segmentQuadrics and the flatness and extraction noise keep the image's
+  /// figures, see segmentQuadrics).
+  std::vector<float> waviness_px;
   /// ... and what it adds to the mean square distance of a region's points from its plane (or
   /// any smooth model of it), m^2 at weight 1 (Waviness::rms_m2); 0 = none.
   double waviness_rms_m2 = 0.0;
 
+  /// Correlated excess variance per point at vertex i, m^2 at weight 1 (waviness_m2 when
+  /// there is no per-vertex figure).
+  [[nodiscard]] double wavinessAt(std::size_t i) const {
+    return waviness_px.size() == size() ? waviness_px[i] : waviness_m2;
+  }
   /// Noise of vertex i's averaged range, metres.
   [[nodiscard]] double sigmaAt(std::size_t i) const {
     return sigma_px.size() == size() && std::isfinite(sigma_px[i]) ? sigma_px[i] : sigma_m;
