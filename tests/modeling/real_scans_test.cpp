@@ -41,15 +41,16 @@ void print(const ModelResult& r) {
   for (const auto& t : r.timings) std::printf("  %s: %.0f ms\n", t.stage.c_str(), t.seconds * 1e3);
 }
 
-// TARGET NOT MET (issue 5). Before the waviness estimate (modeling/waviness.h): table plane
-// 2.96 deg off (its largest region 849 points), 12 cylinders, none of them the mug. With it
-// (v = 0.79 sigma^2 per point, sigma 0.47 mm): the table is one plane of 121.7k points, 0.02 deg
-// off, offset 0.2 mm off; the mug is one cylinder, r 0.0429 m (target 0.0395 +- 0.004), axis
-// 0.8 deg from the table normal, its handle not a cylinder; but 3 false cylinders remain
-// (r 3.2-6.7 cm, 175-463 points): ripples of the back wall at 2.0-2.5 m, whose correlated error
-// relative to its noise is larger than the table's (one waviness figure serves the image).
-// Enable when it passes.
-TEST(RealScans, DISABLED_TableAndMug) {
+// Issue 5. Before the waviness estimate (modeling/waviness.h): table plane 2.96 deg off (its
+// largest region 849 points), 12 cylinders, none of them the mug. With one waviness figure for
+// the image (v = 0.79 sigma^2 per point, sigma 0.47 mm): the table one plane, the mug one
+// cylinder, but 3 false cylinders (r 3.2-6.7 cm, 175-463 points) on the back wall at 2.0-2.2 m,
+// whose correlated error relative to its noise is 7.0-8.7 sigma^2 (the table's: 0.16-0.61).
+// With v per range band in the planar merge: the wall's planes come out whole (47.6k points)
+// and no cylinder is found there; the table is one plane of 121.7k points, 0.02 deg off, offset
+// 0.2 mm off; the mug one cylinder of 7962 points, r 0.0429 m (target 0.0395 +- 0.004), axis
+// 0.75 deg from the table normal, its handle not a cylinder.
+TEST(RealScans, TableAndMug) {
   const auto file = kRealScans / "pcl-table-mug-stereo" / "table_scene_mug_stereo_textured.pcd";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " absent";
   const ModelResult r = reconstruct({readPcd(file)}, {});
