@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "artisan/common/error.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 
@@ -210,13 +211,7 @@ RangeImage averageFrames(const std::vector<OrganizedScan>& frames, const PixelRe
 }
 
 double NoiseEstimate::sigmaAt(double range_m) const {
-  if (band_range_m.empty()) return sigma_m;
-  if (range_m <= band_range_m.front()) return band_sigma_m.front();
-  if (range_m >= band_range_m.back()) return band_sigma_m.back();
-  const auto it = std::upper_bound(band_range_m.begin(), band_range_m.end(), range_m);
-  const auto k = static_cast<std::size_t>(it - band_range_m.begin());
-  const double t = (range_m - band_range_m[k - 1]) / (band_range_m[k] - band_range_m[k - 1]);
-  return band_sigma_m[k - 1] + t * (band_sigma_m[k] - band_sigma_m[k - 1]);
+  return detail::interpolateBands(band_range_m, band_sigma_m, sigma_m, range_m);
 }
 
 namespace {

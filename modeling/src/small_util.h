@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 #include <unsupported/Eigen/NumericalDiff>
+#include <vector>
 
 namespace artisan::modeling::detail {
 
@@ -20,6 +21,19 @@ inline std::string format(double v) {
   s.precision(3);
   s << v;
   return s.str();
+}
+
+/// A band figure at `x`: linear between the bands' centres `at` (ascending), the end bands'
+/// values beyond them, `fallback` when there are no bands.
+inline double interpolateBands(const std::vector<double>& at, const std::vector<double>& value,
+                               double fallback, double x) {
+  if (at.empty()) return fallback;
+  if (x <= at.front()) return value.front();
+  if (x >= at.back()) return value.back();
+  const auto it = std::upper_bound(at.begin(), at.end(), x);
+  const auto k = static_cast<std::size_t>(it - at.begin());
+  const double t = (x - at[k - 1]) / (at[k] - at[k - 1]);
+  return value[k - 1] + t * (value[k] - value[k - 1]);
 }
 
 /// Any unit vector perpendicular to `a` (a need not be unit; nonzero).

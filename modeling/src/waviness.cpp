@@ -6,6 +6,7 @@
 
 #include "artisan/common/error.h"
 #include "artisan/modeling/moments.h"
+#include "small_util.h"
 
 namespace artisan::modeling {
 
@@ -23,13 +24,7 @@ double median(std::vector<double>& v) {
 }  // namespace
 
 double Waviness::excessAt(double range_m) const {
-  if (band_range_m.empty()) return excess_m2;
-  if (range_m <= band_range_m.front()) return band_excess_m2.front();
-  if (range_m >= band_range_m.back()) return band_excess_m2.back();
-  const auto it = std::upper_bound(band_range_m.begin(), band_range_m.end(), range_m);
-  const auto k = static_cast<std::size_t>(it - band_range_m.begin());
-  const double t = (range_m - band_range_m[k - 1]) / (band_range_m[k] - band_range_m[k - 1]);
-  return band_excess_m2[k - 1] + t * (band_excess_m2[k] - band_excess_m2[k - 1]);
+  return detail::interpolateBands(band_range_m, band_excess_m2, excess_m2, range_m);
 }
 
 Waviness estimateWaviness(const GridMesh& mesh, const WavinessParams& params) {

@@ -27,18 +27,25 @@ RangeImage averagedTestbed(std::uint64_t seed) {
 
 /// Pipe B of the testbed (horizontal along y at 5 m, A rising from it at y = 0.4) as a biased
 /// extraction leaves it: 12 mm too wide with its front surface where the data put it.
-Primitive biasedPipeB() {
+/// An extracted cylinder "cyl-1" of `points` region points, its extent +-half_length_m.
+Primitive cylinderPrimitive(const Eigen::Vector3d& axis, const Eigen::Vector3d& point,
+                            double radius_m, double half_length_m, std::size_t points) {
   CylinderPrimitive c;
-  c.axis_direction_F = Eigen::Vector3d::UnitY();
-  c.radius_m = testing::kRadiusB + 0.012;
-  c.axis_point_F = Eigen::Vector3d(5.0 + 0.012, 0.0, 0.0);
-  c.extent_min_m = -1.3;
-  c.extent_max_m = 1.3;
+  c.axis_direction_F = axis;
+  c.radius_m = radius_m;
+  c.axis_point_F = point;
+  c.extent_min_m = -half_length_m;
+  c.extent_max_m = half_length_m;
   Primitive p;
   p.id = "cyl-1";
   p.shape = c;
-  p.point_count = 900;
+  p.point_count = points;
   return p;
+}
+
+Primitive biasedPipeB() {
+  return cylinderPrimitive(Eigen::Vector3d::UnitY(), Eigen::Vector3d(5.0 + 0.012, 0.0, 0.0),
+                           testing::kRadiusB + 0.012, 1.3, 900);
 }
 
 TEST(SupportRefinement, BiasedPipeOfATeeComesBackToItsRadius) {
@@ -97,16 +104,9 @@ TEST(SupportRefinement, ACylinderWithNothingUnderItIsKeptAsItWas) {
 // the wall, and the refit flattens it into a cylinder metres wide. The refit is not kept.
 TEST(SupportRefinement, ARefitThatLosesThePipeIsNotKept) {
   const RangeImage image = averagedTestbed(1);
-  CylinderPrimitive c;
-  c.axis_direction_F = Eigen::Vector3d::UnitZ();
-  c.radius_m = 0.05;
-  c.axis_point_F = Eigen::Vector3d(6.0 + c.radius_m, -1.0, 0.3);
-  c.extent_min_m = -0.3;
-  c.extent_max_m = 0.3;
-  Primitive p;
-  p.id = "cyl-1";
-  p.shape = c;
-  p.point_count = 60;
+  constexpr double kRadiusM = 0.05;
+  const Primitive p = cylinderPrimitive(
+      Eigen::Vector3d::UnitZ(), Eigen::Vector3d(6.0 + kRadiusM, -1.0, 0.3), kRadiusM, 0.3, 60);
   SupportRefinementParams unguarded;
   unguarded.max_radius_ratio = 1e9;
   std::vector<Primitive> loose{p};
@@ -114,14 +114,14 @@ TEST(SupportRefinement, ARefitThatLosesThePipeIsNotKept) {
   ASSERT_EQ(drift.size(), 1u);
   std::printf("unguarded: refit %d, radius %.3f m -> %.3f m\n", drift[0].refit,
               drift[0].radius_before_m, drift[0].radius_after_m);
-  ASSERT_TRUE(drift[0].refit && drift[0].radius_after_m > 2 * c.radius_m)
+  ASSERT_TRUE(drift[0].refit && drift[0].radius_after_m > 2 * kRadiusM)
       << "the case no longer drifts: the test shows nothing";
   std::vector<Primitive> prims{p};
   const auto report = refineCylinderSupport(prims, image, 0.015, {});
   ASSERT_EQ(report.size(), 1u);
   const double r = std::get<CylinderPrimitive>(prims[0].shape).radius_m;
-  EXPECT_LE(r, 2 * c.radius_m);
-  EXPECT_GE(r, 0.5 * c.radius_m);
+  EXPECT_LE(r, 2 * kRadiusM);
+  EXPECT_GE(r, 0.5 * kRadiusM);
 }
 
 TEST(SupportRefinement, BadParamsAreErrors) {
