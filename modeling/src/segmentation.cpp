@@ -476,10 +476,26 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     o.pairs_overflowed = 1;
     return stamps.update(pairKey(ra, rb), stamp, live);
   };
+  // The root of i without shortening paths (for prefetching).
+  const auto peekRoot = [&](int i) {
+    while (parent[i] != i) i = parent[i];
+    return i;
+  };
   for (;;) {
     const Source source = minimum().first;
     if (source == Source::kNone) break;
     QueueEntry top = pop(source);
+    // The entry after this one is the queue's minimum now (handling this one pushes nothing
+    // cheaper): fetch its regions' records while this one is handled. Its roots may change
+    // (this entry may merge them): then the fetch is merely wasted.
+    if (const QueueEntry* next = minimum().second; next != nullptr) {
+      for (const int v : {next->a, next->b}) {
+        const auto* line =
+            reinterpret_cast<const char*>(&regions[static_cast<std::size_t>(peekRoot(v))]);
+        __builtin_prefetch(line);
+        __builtin_prefetch(line + 64);
+      }
+    }
     const int ra = findRoot(parent, top.a);
     const int rb = findRoot(parent, top.b);
     if (ra == rb) continue;
