@@ -223,6 +223,21 @@ int findRoot(std::vector<int>& parent, int i) {
   return i;
 }
 
+/// A region's union-find parent and version (merges so far, as root or dropped), side by side:
+/// the queue's pops read both of two random regions.
+struct RegionNode {
+  int parent;
+  std::uint32_t version;
+};
+
+int findRoot(std::vector<RegionNode>& nodes, int i) {
+  while (nodes[i].parent != i) {
+    nodes[i].parent = nodes[nodes[i].parent].parent;
+    i = nodes[i].parent;
+  }
+  return i;
+}
+
 /// A region while merging, in two cache lines: plane moments (weight, sum, upper triangle of
 /// the second moments, relative to a reference point), their fit error, and the first few
 /// records of the region's pair re-evaluations (see `reevaluated` in segmentPlanes).
@@ -285,8 +300,7 @@ double unionFitError(const MergeRegion& a, const MergeRegion& b) {
 /// megabytes, and fresh pages cost about a tenth of the stage.
 struct PlanarWorkspace {
   std::vector<MergeRegion> regions;
-  std::vector<std::uint32_t> version;
-  std::vector<int> parent;
+  std::vector<RegionNode> nodes;
   std::vector<QueueEntry> initial;
   RadixHeap heap;
   /// Re-evaluated entries below the radix heap's last minimum (cheaper than an initial entry
@@ -322,14 +336,12 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
 
   thread_local PlanarWorkspace ws;
   std::vector<MergeRegion>& regions = ws.regions;
-  std::vector<std::uint32_t>& version = ws.version;
-  std::vector<int>& parent = ws.parent;
+  std::vector<RegionNode>& nodes = ws.nodes;
   MergeRegion blank{};
   blank.pair_partner.fill(-1);
   regions.assign(n, blank);
-  version.assign(n, 0);
-  parent.resize(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  nodes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) nodes[i] = {static_cast<int>(i), 0};
   // Each vertex enters 1 + degree regions: its point and weight once.
   std::vector<Eigen::Vector3d>& local = ws.local;
   std::vector<double>& vertex_weight = ws.vertex_weight;
@@ -435,8 +447,8 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   // A record (lo, hi) -> (version lo, version hi) can match again only while both are at those
   // versions (a merge bumps the version of both regions).
   const auto live = [&](std::uint64_t key, std::uint64_t value) {
-    return version[key >> 32] == static_cast<std::uint32_t>(value >> 32) &&
-           version[key & 0xFFFFFFFFU] == static_cast<std::uint32_t>(value);
+    return nodes[key >> 32].version == static_cast<std::uint32_t>(value >> 32) &&
+           nodes[key & 0xFFFFFFFFU].version == static_cast<std::uint32_t>(value);
   };
   // Records that the pair of roots (ra, rb) is re-evaluated at their current versions; false
   // when it already was (an entry of the pair at these versions is queued). The record lives
@@ -445,10 +457,11 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   // re-evaluation reads anyway. An owner with more live records than its slots keeps the rest
   // in `stamps`, keyed by the pair, valued by both versions.
   const auto reevaluated = [&](int ra, int rb) {
-    const bool a_owns = version[ra] != version[rb] ? version[ra] < version[rb] : ra < rb;
+    const bool a_owns =
+        nodes[ra].version != nodes[rb].version ? nodes[ra].version < nodes[rb].version : ra < rb;
     const int owner = a_owns ? ra : rb;
     const int partner = a_owns ? rb : ra;
-    const std::uint32_t vp = version[partner];
+    const std::uint32_t vp = nodes[partner].version;
     MergeRegion& o = regions[owner];
     int free_slot = -1;
     for (int k = 0; k < MergeRegion::kPairSlots; ++k) {
@@ -458,11 +471,11 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
         o.pair_version[k] = vp;
         return true;
       }
-      if (free_slot < 0 && (q < 0 || version[q] != o.pair_version[k])) free_slot = k;
+      if (free_slot < 0 && (q < 0 || nodes[q].version != o.pair_version[k])) free_slot = k;
     }
-    const std::uint64_t stamp = ra < rb
-                                    ? (static_cast<std::uint64_t>(version[ra]) << 32) | version[rb]
-                                    : (static_cast<std::uint64_t>(version[rb]) << 32) | version[ra];
+    const std::uint64_t stamp =
+        ra < rb ? (static_cast<std::uint64_t>(nodes[ra].version) << 32) | nodes[rb].version
+                : (static_cast<std::uint64_t>(nodes[rb].version) << 32) | nodes[ra].version;
     if (o.pairs_overflowed != 0) {
       // Already in the table (then it stays there)?
       const int found = stamps.find(pairKey(ra, rb), stamp);
@@ -478,7 +491,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   };
   // The root of i without shortening paths (for prefetching).
   const auto peekRoot = [&](int i) {
-    while (parent[i] != i) i = parent[i];
+    while (nodes[i].parent != i) i = nodes[i].parent;
     return i;
   };
   for (;;) {
@@ -496,8 +509,8 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
         __builtin_prefetch(line + 64);
       }
     }
-    const int ra = findRoot(parent, top.a);
-    const int rb = findRoot(parent, top.b);
+    const int ra = findRoot(nodes, top.a);
+    const int rb = findRoot(nodes, top.b);
     if (ra == rb) continue;
     // Both regions are read below (records, moments): fetch their lines together.
     for (const int r : {ra, rb}) {
@@ -505,11 +518,11 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       __builtin_prefetch(line);
       __builtin_prefetch(line + 64);
     }
-    if (ra != top.a || rb != top.b || version[ra] != top.va || version[rb] != top.vb) {
+    if (ra != top.a || rb != top.b || nodes[ra].version != top.va || nodes[rb].version != top.vb) {
       // Stale. An entry of this pair at the current versions already queued: drop this one.
       if (!reevaluated(ra, rb)) continue;
-      const std::uint32_t va = version[ra];
-      const std::uint32_t vb = version[rb];
+      const std::uint32_t va = nodes[ra].version;
+      const std::uint32_t vb = nodes[rb].version;
       // Re-evaluate. Still the cheapest? Then it is current and merges now.
       top = {cost(ra, rb), ra, rb, va, vb};
       const QueueEntry* next = minimum().second;
@@ -525,9 +538,9 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     regions[keep].error = unionFitError(regions[keep], MergeRegion{});
     regions[keep].pair_partner.fill(-1);
     regions[keep].pairs_overflowed = 0;
-    ++version[keep];
-    ++version[drop];  // never a root again: its records die too
-    parent[drop] = keep;
+    ++nodes[keep].version;
+    ++nodes[drop].version;  // never a root again: its records die too
+    nodes[drop].parent = keep;
     ++out.merges;
   }
 
@@ -536,7 +549,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   compact.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
-    const int root = findRoot(parent, static_cast<int>(i));
+    const int root = findRoot(nodes, static_cast<int>(i));
     if (compact[root] < 0) {
       compact[root] = static_cast<int>(out.regions.size());
       out.regions.emplace_back();
