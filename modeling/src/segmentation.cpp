@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "artisan/common/error.h"
+#include "huge_pages.h"
 
 namespace artisan::modeling {
 
@@ -54,8 +55,14 @@ std::uint64_t orderBits(double x) {
 /// a binary heap of 10^5 entries with a cache miss per level.
 class RadixHeap {
  public:
-  void clear() {
-    for (std::vector<QueueEntry>& b : buckets_) b.clear();
+  /// Empties the heap; `expected` entries at once are provisioned.
+  void clear(std::size_t expected) {
+    bucket0_.clear();
+    head_.fill(kNil);
+    tail_.fill(kNil);
+    blocks_.clear();
+    blocks_.reserve(expected / kBlockEntries + 2 * kBuckets);
+    free_ = kNil;
     nonempty_ = {};
     last_hi_ = 0;
     last_lo_ = 0;
@@ -70,15 +77,27 @@ class RadixHeap {
   /// The minimum (not empty).
   [[nodiscard]] const QueueEntry& top() {
     settle();
-    return buckets_[0].back();
+    return bucket0_.back();
   }
   void pop() {
     settle();
-    buckets_[0].pop_back();
-    if (buckets_[0].empty()) nonempty_[0] &= ~std::uint64_t{1};
+    bucket0_.pop_back();
+    if (bucket0_.empty()) nonempty_[0] &= ~std::uint64_t{1};
   }
 
  private:
+  static constexpr int kBuckets = 129;
+  static constexpr std::int32_t kNil = -1;
+  /// Buckets 1..128 are lists of blocks from one pool (kept in huge pages): the entries move
+  /// between buckets at every settle, and a vector per bucket would leave each bucket with its
+  /// own megabytes of capacity, scattered over the address space.
+  static constexpr int kBlockEntries = 42;
+  struct Block {
+    std::array<QueueEntry, kBlockEntries> entries;
+    std::int32_t next;
+    std::int32_t count;
+  };
+
   static std::uint64_t lo(const QueueEntry& e) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.a)) << 32) |
            static_cast<std::uint32_t>(e.b);
@@ -89,10 +108,40 @@ class RadixHeap {
     const std::uint64_t l = lo(e);
     return l != last_lo_ ? 64 - std::countl_zero(l ^ last_lo_) : 0;
   }
+  std::int32_t newBlock() {
+    std::int32_t b = free_;
+    if (b != kNil) {
+      free_ = blocks_[static_cast<std::size_t>(b)].next;
+    } else {
+      b = static_cast<std::int32_t>(blocks_.size());
+      blocks_.emplace_back();
+    }
+    Block& block = blocks_[static_cast<std::size_t>(b)];
+    block.next = kNil;
+    block.count = 0;
+    return b;
+  }
   void put(const QueueEntry& e) {
     const int k = bucketOf(e);
-    buckets_[static_cast<std::size_t>(k)].push_back(e);
     nonempty_[static_cast<std::size_t>(k >> 6)] |= std::uint64_t{1} << (k & 63);
+    if (k == 0) {
+      bucket0_.push_back(e);
+      return;
+    }
+    const auto bucket = static_cast<std::size_t>(k);
+    std::int32_t t = tail_[bucket];
+    if (t == kNil || blocks_[static_cast<std::size_t>(t)].count == kBlockEntries) {
+      const std::int32_t b = newBlock();
+      if (t == kNil) {
+        head_[bucket] = b;
+      } else {
+        blocks_[static_cast<std::size_t>(t)].next = b;
+      }
+      tail_[bucket] = b;
+      t = b;
+    }
+    Block& block = blocks_[static_cast<std::size_t>(t)];
+    block.entries[static_cast<std::size_t>(block.count++)] = e;
   }
   /// Makes bucket 0 hold the minimum.
   void settle() {
@@ -104,21 +153,40 @@ class RadixHeap {
         break;
       }
     }
-    std::vector<QueueEntry>& from = buckets_[static_cast<std::size_t>(k)];
-    nonempty_[static_cast<std::size_t>(k >> 6)] &= ~(std::uint64_t{1} << (k & 63));
-    const QueueEntry* best = &from.front();
-    for (const QueueEntry& e : from) {
-      if (popsBefore(e, *best)) best = &e;
+    const auto bucket = static_cast<std::size_t>(k);
+    nonempty_[bucket >> 6] &= ~(std::uint64_t{1} << (k & 63));
+    const std::int32_t first = head_[bucket];
+    head_[bucket] = kNil;
+    tail_[bucket] = kNil;
+    QueueEntry best = blocks_[static_cast<std::size_t>(first)].entries[0];
+    for (std::int32_t b = first; b != kNil; b = blocks_[static_cast<std::size_t>(b)].next) {
+      const Block& block = blocks_[static_cast<std::size_t>(b)];
+      for (std::int32_t i = 0; i < block.count; ++i) {
+        if (popsBefore(block.entries[static_cast<std::size_t>(i)], best)) {
+          best = block.entries[static_cast<std::size_t>(i)];
+        }
+      }
     }
-    last_hi_ = orderBits(best->cost);
-    last_lo_ = lo(*best);
-    spill_.swap(from);
-    for (const QueueEntry& e : spill_) put(e);
-    spill_.clear();
+    last_hi_ = orderBits(best.cost);
+    last_lo_ = lo(best);
+    // Every entry goes to a lower bucket; a block is freed once read (put may reuse it then).
+    for (std::int32_t b = first; b != kNil;) {
+      const std::int32_t count = blocks_[static_cast<std::size_t>(b)].count;
+      for (std::int32_t i = 0; i < count; ++i) {
+        put(blocks_[static_cast<std::size_t>(b)].entries[static_cast<std::size_t>(i)]);
+      }
+      const std::int32_t next = blocks_[static_cast<std::size_t>(b)].next;
+      blocks_[static_cast<std::size_t>(b)].next = free_;
+      free_ = b;
+      b = next;
+    }
   }
 
-  std::array<std::vector<QueueEntry>, 129> buckets_;
-  std::vector<QueueEntry> spill_;
+  std::vector<QueueEntry> bucket0_;  ///< entries equal to the last minimum (usually one)
+  std::vector<Block, detail::HugePageAllocator<Block>> blocks_;
+  std::array<std::int32_t, kBuckets> head_{};
+  std::array<std::int32_t, kBuckets> tail_{};
+  std::int32_t free_ = kNil;
   std::array<std::uint64_t, 3> nonempty_{};
   std::uint64_t last_hi_ = 0;
   std::uint64_t last_lo_ = 0;
@@ -190,7 +258,7 @@ class PairStamps {
   }
   template <typename Live>
   void rehash(const Live& live) {
-    std::vector<Slot> old = std::move(slots_);
+    auto old = std::move(slots_);
     std::size_t kept = 0;
     for (const Slot& s : old) kept += s.key != kEmpty && live(s.key, s.value);
     std::size_t cap = 16;
@@ -206,7 +274,7 @@ class PairStamps {
       ++used_;
     }
   }
-  std::vector<Slot> slots_;
+  std::vector<Slot, detail::HugePageAllocator<Slot>> slots_;
   std::size_t used_ = 0;
 };
 
@@ -230,7 +298,8 @@ struct RegionNode {
   std::uint32_t version;
 };
 
-int findRoot(std::vector<RegionNode>& nodes, int i) {
+template <typename Nodes>
+int findRoot(Nodes& nodes, int i) {
   while (nodes[i].parent != i) {
     nodes[i].parent = nodes[nodes[i].parent].parent;
     i = nodes[i].parent;
@@ -299,9 +368,11 @@ double unionFitError(const MergeRegion& a, const MergeRegion& b) {
 /// Scratch memory of segmentPlanes, kept between calls on one thread: a frame's vectors are
 /// megabytes, and fresh pages cost about a tenth of the stage.
 struct PlanarWorkspace {
-  std::vector<MergeRegion> regions;
-  std::vector<RegionNode> nodes;
-  std::vector<QueueEntry> initial;
+  template <typename T>
+  using Buffer = std::vector<T, detail::HugePageAllocator<T>>;
+  Buffer<MergeRegion> regions;
+  Buffer<RegionNode> nodes;
+  Buffer<QueueEntry> initial;
   RadixHeap heap;
   /// Re-evaluated entries below the radix heap's last minimum (cheaper than an initial entry
   /// still queued but not than the heap's minimum): rare, a plain heap.
@@ -335,8 +406,8 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   if (nv > 0) ref /= static_cast<double>(nv);
 
   thread_local PlanarWorkspace ws;
-  std::vector<MergeRegion>& regions = ws.regions;
-  std::vector<RegionNode>& nodes = ws.nodes;
+  auto& regions = ws.regions;
+  auto& nodes = ws.nodes;
   MergeRegion blank{};
   blank.pair_partner.fill(-1);
   regions.assign(n, blank);
@@ -379,7 +450,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
 
   // One entry per mesh edge, all at versions 0: a sorted stream, merged on the fly with the
   // heap of re-evaluated entries (the same pop order as one queue holding both).
-  std::vector<QueueEntry>& initial = ws.initial;
+  auto& initial = ws.initial;
   initial.clear();
   initial.reserve(mesh.edgeCount());
   // Forward neighbours in increasing index: (0, +1), (+1, -1), (+1, 0), (+1, +1).
@@ -400,7 +471,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   }
   std::size_t next_initial = 0;
   RadixHeap& heap = ws.heap;
-  heap.clear();
+  heap.clear(initial.size());
   MinQueue& low = ws.low;
   low = MinQueue{};
   // The queue is the union of three: the initial entries not yet popped, the radix heap and
