@@ -12,7 +12,6 @@
 #include <utility>
 
 #include "artisan/common/error.h"
-#include "huge_pages.h"
 
 namespace artisan::modeling {
 
@@ -88,9 +87,9 @@ class RadixHeap {
  private:
   static constexpr int kBuckets = 129;
   static constexpr std::int32_t kNil = -1;
-  /// Buckets 1..128 are lists of blocks from one pool (kept in huge pages): the entries move
-  /// between buckets at every settle, and a vector per bucket would leave each bucket with its
-  /// own megabytes of capacity, scattered over the address space.
+  /// Buckets 1..128 are lists of blocks from one pool: the entries move between buckets at
+  /// every settle, and a vector per bucket would leave each bucket with its own megabytes of
+  /// capacity (regrown, copied and scattered over the address space).
   static constexpr int kBlockEntries = 42;
   struct Block {
     std::array<QueueEntry, kBlockEntries> entries;
@@ -183,7 +182,7 @@ class RadixHeap {
   }
 
   std::vector<QueueEntry> bucket0_;  ///< entries equal to the last minimum (usually one)
-  std::vector<Block, detail::HugePageAllocator<Block>> blocks_;
+  std::vector<Block> blocks_;
   std::array<std::int32_t, kBuckets> head_{};
   std::array<std::int32_t, kBuckets> tail_{};
   std::int32_t free_ = kNil;
@@ -274,7 +273,7 @@ class PairStamps {
       ++used_;
     }
   }
-  std::vector<Slot, detail::HugePageAllocator<Slot>> slots_;
+  std::vector<Slot> slots_;
   std::size_t used_ = 0;
 };
 
@@ -368,11 +367,9 @@ double unionFitError(const MergeRegion& a, const MergeRegion& b) {
 /// Scratch memory of segmentPlanes, kept between calls on one thread: a frame's vectors are
 /// megabytes, and fresh pages cost about a tenth of the stage.
 struct PlanarWorkspace {
-  template <typename T>
-  using Buffer = std::vector<T, detail::HugePageAllocator<T>>;
-  Buffer<MergeRegion> regions;
-  Buffer<RegionNode> nodes;
-  Buffer<QueueEntry> initial;
+  std::vector<MergeRegion> regions;
+  std::vector<RegionNode> nodes;
+  std::vector<QueueEntry> initial;
   RadixHeap heap;
   /// Re-evaluated entries below the radix heap's last minimum (cheaper than an initial entry
   /// still queued but not than the heap's minimum): rare, a plain heap.
