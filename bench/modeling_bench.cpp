@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../tests/modeling/testbed.h"
+#include "artisan/common/memory.h"
 #include "artisan/modeling/reconstruct.h"
 
 namespace am = artisan::modeling;
@@ -126,4 +127,13 @@ BENCHMARK(BM_PlanarSegmentation)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QuadricSegmentation)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Extraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReconstructOneFrame)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+// As the artisan command line does (retainFreedMemory): the stages' buffers are reused, not
+// mapped and faulted in afresh every frame.
+int main(int argc, char** argv) {
+  artisan::retainFreedMemory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

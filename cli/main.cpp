@@ -7,6 +7,7 @@
 
 #include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
+#include "artisan/common/memory.h"
 #include "cli_util.h"
 #include "command.h"
 
@@ -22,6 +23,7 @@ std::string sourceDir() { return ARTISAN_SOURCE_DIR; }
 }  // namespace artisan::cli
 
 int main(int argc, char** argv) {
+  artisan::retainFreedMemory();
   CLI::App app{
       "artisan: a digital-twin world builder for robots in dangerous interiors.\n"
       "scene -> sensor -> model -> twin -> plan -> check"};
