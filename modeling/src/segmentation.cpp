@@ -129,6 +129,11 @@ class RadixHeap {
     }
     const auto bucket = static_cast<std::size_t>(k);
     std::int32_t t = tail_[bucket];
+    if (t == kNil) {
+      min_[bucket] = e;
+    } else if (popsBefore(e, min_[bucket])) {
+      min_[bucket] = e;
+    }
     if (t == kNil || blocks_[static_cast<std::size_t>(t)].count == kBlockEntries) {
       const std::int32_t b = newBlock();
       if (t == kNil) {
@@ -157,19 +162,16 @@ class RadixHeap {
     const std::int32_t first = head_[bucket];
     head_[bucket] = kNil;
     tail_[bucket] = kNil;
-    QueueEntry best = blocks_[static_cast<std::size_t>(first)].entries[0];
-    for (std::int32_t b = first; b != kNil; b = blocks_[static_cast<std::size_t>(b)].next) {
-      const Block& block = blocks_[static_cast<std::size_t>(b)];
-      for (std::int32_t i = 0; i < block.count; ++i) {
-        if (popsBefore(block.entries[static_cast<std::size_t>(i)], best)) {
-          best = block.entries[static_cast<std::size_t>(i)];
-        }
-      }
-    }
+    const QueueEntry& best = min_[bucket];
     last_hi_ = orderBits(best.cost);
     last_lo_ = lo(best);
     // Every entry goes to a lower bucket; a block is freed once read (put may reuse it then).
     for (std::int32_t b = first; b != kNil;) {
+      if (const std::int32_t next = blocks_[static_cast<std::size_t>(b)].next; next != kNil) {
+        const auto* bytes = reinterpret_cast<const char*>(&blocks_[static_cast<std::size_t>(next)]);
+        for (std::size_t line = 0; line < sizeof(Block); line += 64)
+          __builtin_prefetch(bytes + line);
+      }
       const std::int32_t count = blocks_[static_cast<std::size_t>(b)].count;
       for (std::int32_t i = 0; i < count; ++i) {
         put(blocks_[static_cast<std::size_t>(b)].entries[static_cast<std::size_t>(i)]);
@@ -185,6 +187,7 @@ class RadixHeap {
   std::vector<Block> blocks_;
   std::array<std::int32_t, kBuckets> head_{};
   std::array<std::int32_t, kBuckets> tail_{};
+  std::array<QueueEntry, kBuckets> min_{};  ///< each bucket's first minimal entry
   std::int32_t free_ = kNil;
   std::array<std::uint64_t, 3> nonempty_{};
   std::uint64_t last_hi_ = 0;
