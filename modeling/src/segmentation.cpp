@@ -571,11 +571,16 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     QueueEntry top = pop(source);
     // The entry after this one is the queue's minimum now (handling this one pushes nothing
     // cheaper): fetch its regions' records while this one is handled. Its roots may change
-    // (this entry may merge them): then the fetch is merely wasted.
-    if (const QueueEntry* next = minimum().second; next != nullptr) {
+    // (this entry may merge them): then the fetch is merely wasted. A re-evaluated entry names
+    // the roots it was evaluated at, most often roots still: their nodes and records are
+    // fetched without waiting for the nodes; an initial entry names vertices, whose roots are
+    // looked up (their nodes are near the current entry's).
+    if (const auto [next_source, next] = minimum(); next != nullptr) {
+      const bool names_roots = next_source != Source::kInitial;
       for (const int v : {next->a, next->b}) {
-        const auto* line =
-            reinterpret_cast<const char*>(&regions[static_cast<std::size_t>(peekRoot(v))]);
+        const int r = names_roots ? v : peekRoot(v);
+        const auto* line = reinterpret_cast<const char*>(&regions[static_cast<std::size_t>(r)]);
+        if (names_roots) __builtin_prefetch(&nodes[static_cast<std::size_t>(r)]);
         __builtin_prefetch(line);
         __builtin_prefetch(line + 64);
       }
