@@ -443,8 +443,12 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   // (sigma^2 + n_small v) chi^2_3, so E_T is compared with the threshold in those units (the
   // queue orders by the scaled cost; v = 0 leaves it E_T).
   const double wavy = mesh.waviness_m2 / std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
+  // The union's fit error of the last cost evaluated: a merge right after its re-evaluation
+  // takes it as the merged region's error (the same sums in the same order, so the same bits).
+  double last_union_error = 0.0;
   const auto cost = [&](int a, int b) {
-    const double e = unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
+    last_union_error = unionFitError(regions[a], regions[b]);
+    const double e = last_union_error - regions[a].error - regions[b].error;
     return wavy > 0.0 ? e / (1.0 + wavy * std::min(regions[a].w, regions[b].w)) : e;
   };
 
@@ -594,6 +598,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       __builtin_prefetch(line);
       __builtin_prefetch(line + 64);
     }
+    bool reevaluated_now = false;
     if (ra != top.a || rb != top.b || nodes[ra].version != top.va || nodes[rb].version != top.vb) {
       // Stale. An entry of this pair at the current versions already queued: drop this one.
       if (!reevaluated(ra, rb)) continue;
@@ -601,6 +606,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       const std::uint32_t vb = nodes[rb].version;
       // Re-evaluate. Still the cheapest? Then it is current and merges now.
       top = {cost(ra, rb), ra, rb, va, vb};
+      reevaluated_now = true;
       const QueueEntry* next = minimum().second;
       if (next != nullptr && top.cost > next->cost) {
         push(top);
@@ -611,7 +617,8 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int keep = regions[ra].w >= regions[rb].w ? ra : rb;
     const int drop = keep == ra ? rb : ra;
     regions[keep].absorb(regions[drop]);
-    regions[keep].error = unionFitError(regions[keep], MergeRegion{});
+    regions[keep].error =
+        reevaluated_now ? last_union_error : unionFitError(regions[keep], MergeRegion{});
     regions[keep].pair_partner.fill(-1);
     regions[keep].pairs_overflowed = 0;
     ++nodes[keep].version;
