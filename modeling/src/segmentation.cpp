@@ -538,15 +538,12 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int partner = a_owns ? rb : ra;
     const std::uint32_t vp = nodes[partner].version;
     MergeRegion& o = regions[owner];
-    int free_slot = -1;
     for (int k = 0; k < MergeRegion::kPairSlots; ++k) {
-      const int q = o.pair_partner[k];
-      if (q == partner) {
+      if (o.pair_partner[k] == partner) {
         if (o.pair_version[k] == vp) return false;
         o.pair_version[k] = vp;
         return true;
       }
-      if (free_slot < 0 && (q < 0 || nodes[q].version != o.pair_version[k])) free_slot = k;
     }
     const std::uint64_t stamp =
         ra < rb ? (static_cast<std::uint64_t>(nodes[ra].version) << 32) | nodes[rb].version
@@ -555,6 +552,13 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       // Already in the table (then it stays there)?
       const int found = stamps.find(pairKey(ra, rb), stamp);
       if (found >= 0) return found == 1;
+    }
+    // The first slot that is empty or whose record is dead (its partner has changed since):
+    // looked for only now, as it reads the partners' nodes.
+    int free_slot = -1;
+    for (int k = 0; k < MergeRegion::kPairSlots && free_slot < 0; ++k) {
+      const int q = o.pair_partner[k];
+      if (q < 0 || nodes[q].version != o.pair_version[k]) free_slot = k;
     }
     if (free_slot >= 0) {
       o.pair_partner[free_slot] = partner;
