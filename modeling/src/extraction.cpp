@@ -608,7 +608,22 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   Extraction out;
   std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());
+  // Vertex normals of a region, made when a fit first needs them (curved candidates only):
+  // from GridMesh::normal_F, or computed when the mesh was built without them.
   std::vector<std::vector<Eigen::Vector3d>> normals(quadrics.regions.size());
+  std::vector<std::vector<std::size_t>> vertices(quadrics.regions.size());
+  std::vector<bool> has_normals(quadrics.regions.size(), false);
+  const bool mesh_normals = mesh.normal_F.size() == mesh.size();
+  const auto regionNormals = [&](std::size_t k) {
+    if (!has_normals[k]) {
+      normals[k].reserve(vertices[k].size());
+      for (const std::size_t i : vertices[k]) {
+        normals[k].push_back(mesh_normals ? mesh.normal_F[i] : meshVertexNormal(mesh, i));
+      }
+      has_normals[k] = true;
+    }
+    return &normals[k];
+  };
   // Range-dependent noise: each region's tests use its own noise, the median over its pixels.
   std::vector<std::vector<float>> region_sigma(quadrics.regions.size());
   for (std::size_t i = 0; i < mesh.size(); ++i) {
@@ -616,7 +631,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     if (label < 0) continue;
     region_sigma[label].push_back(static_cast<float>(mesh.sigmaAt(i) / sigma_m));
     points[label].push_back(mesh.p_FP[i]);
-    normals[label].push_back(mesh.normal_F[i]);
+    vertices[label].push_back(i);
     if (use_raw && unsmoothed->valid(i)) raw_points[label].push_back(unsmoothed->point_F(i));
   }
   std::vector<double> region_noise_m(quadrics.regions.size(), sigma_m);
@@ -709,8 +724,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                    format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) + " m (gain " +
                    format(gainOver(0.0)) + ")";
     } else {
-      cyl = use_raw ? fitCylinder(raw_points[k], mesh.p_FS, region_raw_sigma_m, params, &normals[k])
-                    : fitCylinder(pts, mesh.p_FS, region_sigma_m, params, &normals[k]);
+      cyl = use_raw ? fitCylinder(raw_points[k], mesh.p_FS, region_raw_sigma_m, params,
+                                  regionNormals(k))
+                    : fitCylinder(pts, mesh.p_FS, region_sigma_m, params, regionNormals(k));
     }
     const double gain = gainOver(cyl.rms_m);
     if (cyl.ok && gain < params.min_cylinder_gain) {
@@ -790,7 +806,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
     if (params.cone.enabled && cyl.reason.rfind("cylinder does not explain", 0) == 0) {
       const CylinderFitResult start =
-          relaxedCylinder(cone_pts, mesh.p_FS, cone_sigma_m, params, &normals[k]);
+          relaxedCylinder(cone_pts, mesh.p_FS, cone_sigma_m, params, regionNormals(k));
       if (start.ok) {
         if (ConeDecision cone = tryCone(start.cylinder); cone.ok) {
           cone.primitive.id = "cone-" + std::to_string(++n_cones);
@@ -803,9 +819,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
         }
       }
     }
-    if (SphereDecision sphere = classifySphere(use_raw ? raw_points[k] : pts, mesh.p_FS,
-                                               use_raw ? region_raw_sigma_m : region_sigma_m,
-                                               plane_rms_cmp, cmp_sigma_m, params, &normals[k]);
+    if (SphereDecision sphere = classifySphere(
+            use_raw ? raw_points[k] : pts, mesh.p_FS, use_raw ? region_raw_sigma_m : region_sigma_m,
+            plane_rms_cmp, cmp_sigma_m, params, regionNormals(k));
         sphere.ok) {
       sphere.primitive.point_count = pts.size();
       sphere.primitive.region = label;

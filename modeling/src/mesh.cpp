@@ -34,7 +34,6 @@ GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& pa
   const double nan = std::numeric_limits<double>::quiet_NaN();
   mesh.p_FP.assign(image.size(), Eigen::Vector3d(nan, nan, nan));
   mesh.links.assign(image.size(), 0);
-  mesh.normal_F.assign(image.size(), Eigen::Vector3d(nan, nan, nan));
   for (std::size_t i = 0; i < image.size(); ++i) {
     if (image.valid(i)) mesh.p_FP[i] = image.point_F(i);
   }
@@ -72,27 +71,31 @@ GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& pa
       }
     }
   }
-  for (int r = 0; r < h; ++r) {
-    for (int c = 0; c < w; ++c) {
-      const std::size_t i = mesh.index(r, c);
-      if (!mesh.vertex(i) || std::popcount(mesh.links[i]) < 2) continue;
-      PlaneMoments m;
-      m.add(mesh.p_FP[i] - mesh.p_FP[i]);
-      for (int k = 0; k < 8; ++k) {
-        if (mesh.linked(i, k)) {
-          m.add(mesh.p_FP[mesh.index(r + kMeshDr[k], c + kMeshDc[k])] - mesh.p_FP[i]);
-        }
-      }
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-      eig.computeDirect(m.scatter());
-      Eigen::Vector3d n = eig.eigenvectors().col(0);
-      // Collinear ring (all neighbours on a line): the normal is undefined.
-      if (eig.eigenvalues()(1) <= 1e-12 * eig.eigenvalues()(2)) continue;
-      if (n.dot(mesh.p_FS - mesh.p_FP[i]) < 0) n = -n;
-      mesh.normal_F[i] = n.normalized();
-    }
+  if (params.vertex_normals) {
+    mesh.normal_F.resize(image.size());
+    for (std::size_t i = 0; i < image.size(); ++i) mesh.normal_F[i] = meshVertexNormal(mesh, i);
   }
   return mesh;
+}
+
+Eigen::Vector3d meshVertexNormal(const GridMesh& mesh, std::size_t i) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!mesh.vertex(i) || std::popcount(mesh.links[i]) < 2) return {nan, nan, nan};
+  const int r = static_cast<int>(i) / mesh.width;
+  const int c = static_cast<int>(i) % mesh.width;
+  PlaneMoments m;
+  m.add(mesh.p_FP[i] - mesh.p_FP[i]);
+  for (int k = 0; k < 8; ++k) {
+    if (mesh.linked(i, k))
+      m.add(mesh.p_FP[mesh.index(r + kMeshDr[k], c + kMeshDc[k])] - mesh.p_FP[i]);
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(m.scatter());
+  Eigen::Vector3d n = eig.eigenvectors().col(0);
+  // Collinear ring (all neighbours on a line): the normal is undefined.
+  if (eig.eigenvalues()(1) <= 1e-12 * eig.eigenvalues()(2)) return {nan, nan, nan};
+  if (n.dot(mesh.p_FS - mesh.p_FP[i]) < 0) n = -n;
+  return n.normalized();
 }
 
 }  // namespace artisan::modeling

@@ -108,7 +108,10 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.sigma_smoothed_m = out.sigma_m * out.smoothed.noise_scale;
   out.timings.push_back(clock.lap("spatial smoothing"));
   throwIfCancelled("modeling (after spatial smoothing)");
-  out.mesh = buildMesh(out.smoothed, out.sigma_m, params.mesh);
+  // Extraction computes the vertex normals it needs (curved regions only).
+  MeshParams mesh_params = params.mesh;
+  mesh_params.vertex_normals = false;
+  out.mesh = buildMesh(out.smoothed, out.sigma_m, mesh_params);
   out.waviness = estimateWaviness(out.mesh, params.waviness);
   out.mesh.waviness_m2 = out.waviness.excess_m2;
   out.mesh.waviness_rms_m2 = out.waviness.rms_m2;

@@ -168,3 +168,26 @@ TEST(PlanarSegmentation, MergesExactlyAsThePlainGlobalRegionGrowing) {
 
 }  // namespace
 }  // namespace artisan::modeling
+
+namespace artisan::modeling {
+namespace {
+
+TEST(GridMesh, VertexNormalsOnDemandEqualTheBuiltOnes) {
+  // reconstruct builds its mesh without normals; extraction takes them from meshVertexNormal.
+  const GridMesh mesh = testbedMesh(1, 0.06, 2);
+  ASSERT_EQ(mesh.normal_F.size(), mesh.size());
+  std::size_t defined = 0;
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const Eigen::Vector3d n = meshVertexNormal(mesh, i);
+    if (!mesh.normal_F[i].allFinite()) {
+      EXPECT_FALSE(n.allFinite()) << i;
+      continue;
+    }
+    ++defined;
+    EXPECT_EQ(n, mesh.normal_F[i]) << i;  // the same bits
+  }
+  EXPECT_GT(defined, mesh.size() / 2);
+}
+
+}  // namespace
+}  // namespace artisan::modeling

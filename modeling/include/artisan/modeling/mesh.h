@@ -23,6 +23,10 @@ struct MeshParams {
   /// + sigma_factor * sigma. spacing_factor 4 admits surfaces up to 76 deg incidence.
   double spacing_factor = 4.0;  ///< > 0
   double sigma_factor = 3.0;    ///< >= 0
+  /// Fill GridMesh::normal_F (a 3x3 eigen decomposition per vertex, about two thirds of the
+  /// stage). reconstruct turns it off: extraction computes the normals it needs (curved
+  /// regions' vertices) with meshVertexNormal, the same vectors.
+  bool vertex_normals = true;
 };
 
 /// Neighbour k of pixel (r, c) is (r + kMeshDr[k], c + kMeshDc[k]); k and k+4 are opposite.
@@ -36,7 +40,8 @@ struct GridMesh {
   std::vector<Eigen::Vector3d> p_FP;  ///< vertex per pixel, metres in F (NaN = none)
   std::vector<std::uint8_t> links;    ///< bit k set: connected to neighbour k
   /// Unit normal per vertex from its 1-ring (towards the sensor), NaN when the ring is
-  /// degenerate (fewer than 2 neighbours).
+  /// degenerate (fewer than 2 neighbours); empty when MeshParams::vertex_normals is off
+  /// (meshVertexNormal gives any of them).
   std::vector<Eigen::Vector3d> normal_F;
   Eigen::Vector3d p_FS = Eigen::Vector3d::Zero();  ///< sensor origin
   /// Range noise of the averaged (unsmoothed) image, metres: the unit of the segmentation
@@ -79,5 +84,9 @@ struct GridMesh {
 
 /// Builds the grid mesh of a range image whose noise is sigma_m.
 GridMesh buildMesh(const RangeImage& image, double sigma_m, const MeshParams& params);
+
+/// Vertex i's unit normal from its 1-ring, towards the sensor (GridMesh::normal_F[i] as
+/// buildMesh computes it); NaN when i is no vertex or its ring is degenerate.
+Eigen::Vector3d meshVertexNormal(const GridMesh& mesh, std::size_t i);
 
 }  // namespace artisan::modeling
