@@ -54,8 +54,14 @@ std::uint64_t orderBits(double x) {
 /// a binary heap of 10^5 entries with a cache miss per level.
 class RadixHeap {
  public:
-  void clear() {
-    for (std::vector<QueueEntry>& b : buckets_) b.clear();
+  /// Empties the heap; `expected` entries at once are provisioned.
+  void clear(std::size_t expected) {
+    bucket0_.clear();
+    head_.fill(kNil);
+    tail_.fill(kNil);
+    blocks_.clear();
+    blocks_.reserve(expected / kBlockEntries + 2 * kBuckets);
+    free_ = kNil;
     nonempty_ = {};
     last_hi_ = 0;
     last_lo_ = 0;
@@ -70,15 +76,27 @@ class RadixHeap {
   /// The minimum (not empty).
   [[nodiscard]] const QueueEntry& top() {
     settle();
-    return buckets_[0].back();
+    return bucket0_.back();
   }
   void pop() {
     settle();
-    buckets_[0].pop_back();
-    if (buckets_[0].empty()) nonempty_[0] &= ~std::uint64_t{1};
+    bucket0_.pop_back();
+    if (bucket0_.empty()) nonempty_[0] &= ~std::uint64_t{1};
   }
 
  private:
+  static constexpr int kBuckets = 129;
+  static constexpr std::int32_t kNil = -1;
+  /// Buckets 1..128 are lists of blocks from one pool: the entries move between buckets at
+  /// every settle, and a vector per bucket would leave each bucket with its own megabytes of
+  /// capacity (regrown, copied and scattered over the address space).
+  static constexpr int kBlockEntries = 42;
+  struct Block {
+    std::array<QueueEntry, kBlockEntries> entries;
+    std::int32_t next;
+    std::int32_t count;
+  };
+
   static std::uint64_t lo(const QueueEntry& e) {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.a)) << 32) |
            static_cast<std::uint32_t>(e.b);
@@ -89,10 +107,45 @@ class RadixHeap {
     const std::uint64_t l = lo(e);
     return l != last_lo_ ? 64 - std::countl_zero(l ^ last_lo_) : 0;
   }
+  std::int32_t newBlock() {
+    std::int32_t b = free_;
+    if (b != kNil) {
+      free_ = blocks_[static_cast<std::size_t>(b)].next;
+    } else {
+      b = static_cast<std::int32_t>(blocks_.size());
+      blocks_.emplace_back();
+    }
+    Block& block = blocks_[static_cast<std::size_t>(b)];
+    block.next = kNil;
+    block.count = 0;
+    return b;
+  }
   void put(const QueueEntry& e) {
     const int k = bucketOf(e);
-    buckets_[static_cast<std::size_t>(k)].push_back(e);
     nonempty_[static_cast<std::size_t>(k >> 6)] |= std::uint64_t{1} << (k & 63);
+    if (k == 0) {
+      bucket0_.push_back(e);
+      return;
+    }
+    const auto bucket = static_cast<std::size_t>(k);
+    std::int32_t t = tail_[bucket];
+    if (t == kNil) {
+      min_[bucket] = e;
+    } else if (popsBefore(e, min_[bucket])) {
+      min_[bucket] = e;
+    }
+    if (t == kNil || blocks_[static_cast<std::size_t>(t)].count == kBlockEntries) {
+      const std::int32_t b = newBlock();
+      if (t == kNil) {
+        head_[bucket] = b;
+      } else {
+        blocks_[static_cast<std::size_t>(t)].next = b;
+      }
+      tail_[bucket] = b;
+      t = b;
+    }
+    Block& block = blocks_[static_cast<std::size_t>(t)];
+    block.entries[static_cast<std::size_t>(block.count++)] = e;
   }
   /// Makes bucket 0 hold the minimum.
   void settle() {
@@ -104,21 +157,38 @@ class RadixHeap {
         break;
       }
     }
-    std::vector<QueueEntry>& from = buckets_[static_cast<std::size_t>(k)];
-    nonempty_[static_cast<std::size_t>(k >> 6)] &= ~(std::uint64_t{1} << (k & 63));
-    const QueueEntry* best = &from.front();
-    for (const QueueEntry& e : from) {
-      if (popsBefore(e, *best)) best = &e;
+    const auto bucket = static_cast<std::size_t>(k);
+    nonempty_[bucket >> 6] &= ~(std::uint64_t{1} << (k & 63));
+    const std::int32_t first = head_[bucket];
+    head_[bucket] = kNil;
+    tail_[bucket] = kNil;
+    const QueueEntry& best = min_[bucket];
+    last_hi_ = orderBits(best.cost);
+    last_lo_ = lo(best);
+    // Every entry goes to a lower bucket; a block is freed once read (put may reuse it then).
+    for (std::int32_t b = first; b != kNil;) {
+      if (const std::int32_t next = blocks_[static_cast<std::size_t>(b)].next; next != kNil) {
+        const auto* bytes = reinterpret_cast<const char*>(&blocks_[static_cast<std::size_t>(next)]);
+        for (std::size_t line = 0; line < sizeof(Block); line += 64)
+          __builtin_prefetch(bytes + line);
+      }
+      const std::int32_t count = blocks_[static_cast<std::size_t>(b)].count;
+      for (std::int32_t i = 0; i < count; ++i) {
+        put(blocks_[static_cast<std::size_t>(b)].entries[static_cast<std::size_t>(i)]);
+      }
+      const std::int32_t next = blocks_[static_cast<std::size_t>(b)].next;
+      blocks_[static_cast<std::size_t>(b)].next = free_;
+      free_ = b;
+      b = next;
     }
-    last_hi_ = orderBits(best->cost);
-    last_lo_ = lo(*best);
-    spill_.swap(from);
-    for (const QueueEntry& e : spill_) put(e);
-    spill_.clear();
   }
 
-  std::array<std::vector<QueueEntry>, 129> buckets_;
-  std::vector<QueueEntry> spill_;
+  std::vector<QueueEntry> bucket0_;  ///< entries equal to the last minimum (usually one)
+  std::vector<Block> blocks_;
+  std::array<std::int32_t, kBuckets> head_{};
+  std::array<std::int32_t, kBuckets> tail_{};
+  std::array<QueueEntry, kBuckets> min_{};  ///< each bucket's first minimal entry
+  std::int32_t free_ = kNil;
   std::array<std::uint64_t, 3> nonempty_{};
   std::uint64_t last_hi_ = 0;
   std::uint64_t last_lo_ = 0;
@@ -190,7 +260,7 @@ class PairStamps {
   }
   template <typename Live>
   void rehash(const Live& live) {
-    std::vector<Slot> old = std::move(slots_);
+    auto old = std::move(slots_);
     std::size_t kept = 0;
     for (const Slot& s : old) kept += s.key != kEmpty && live(s.key, s.value);
     std::size_t cap = 16;
@@ -219,6 +289,22 @@ int findRoot(std::vector<int>& parent, int i) {
   while (parent[i] != i) {
     parent[i] = parent[parent[i]];
     i = parent[i];
+  }
+  return i;
+}
+
+/// A region's union-find parent and version (merges so far, as root or dropped), side by side:
+/// the queue's pops read both of two random regions.
+struct RegionNode {
+  int parent;
+  std::uint32_t version;
+};
+
+template <typename Nodes>
+int findRoot(Nodes& nodes, int i) {
+  while (nodes[i].parent != i) {
+    nodes[i].parent = nodes[nodes[i].parent].parent;
+    i = nodes[i].parent;
   }
   return i;
 }
@@ -285,8 +371,7 @@ double unionFitError(const MergeRegion& a, const MergeRegion& b) {
 /// megabytes, and fresh pages cost about a tenth of the stage.
 struct PlanarWorkspace {
   std::vector<MergeRegion> regions;
-  std::vector<std::uint32_t> version;
-  std::vector<int> parent;
+  std::vector<RegionNode> nodes;
   std::vector<QueueEntry> initial;
   RadixHeap heap;
   /// Re-evaluated entries below the radix heap's last minimum (cheaper than an initial entry
@@ -324,15 +409,13 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   if (nv > 0) ref /= static_cast<double>(nv);
 
   thread_local PlanarWorkspace ws;
-  std::vector<MergeRegion>& regions = ws.regions;
-  std::vector<std::uint32_t>& version = ws.version;
-  std::vector<int>& parent = ws.parent;
+  auto& regions = ws.regions;
+  auto& nodes = ws.nodes;
   MergeRegion blank{};
   blank.pair_partner.fill(-1);
   regions.assign(n, blank);
-  version.assign(n, 0);
-  parent.resize(n);
-  std::iota(parent.begin(), parent.end(), 0);
+  nodes.resize(n);
+  for (std::size_t i = 0; i < n; ++i) nodes[i] = {static_cast<int>(i), 0};
   // Each vertex enters 1 + degree regions: its point and weight once.
   std::vector<Eigen::Vector3d>& local = ws.local;
   std::vector<double>& vertex_weight = ws.vertex_weight;
@@ -385,8 +468,12 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       excess[i] = weight * sum / sigma2;
     }
   }
+  // The union's fit error of the last cost evaluated: a merge right after its re-evaluation
+  // takes it as the merged region's error (the same sums in the same order, so the same bits).
+  double last_union_error = 0.0;
   const auto cost = [&](int a, int b) {
-    const double e = unionFitError(regions[a], regions[b]) - regions[a].error - regions[b].error;
+    last_union_error = unionFitError(regions[a], regions[b]);
+    const double e = last_union_error - regions[a].error - regions[b].error;
     if (wavy_px) {
       const int small = regions[a].w <= regions[b].w ? a : b;
       return e / (1.0 + excess[static_cast<std::size_t>(small)]);
@@ -396,7 +483,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
 
   // One entry per mesh edge, all at versions 0: a sorted stream, merged on the fly with the
   // heap of re-evaluated entries (the same pop order as one queue holding both).
-  std::vector<QueueEntry>& initial = ws.initial;
+  auto& initial = ws.initial;
   initial.clear();
   initial.reserve(mesh.edgeCount());
   // Forward neighbours in increasing index: (0, +1), (+1, -1), (+1, 0), (+1, +1).
@@ -417,7 +504,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   }
   std::size_t next_initial = 0;
   RadixHeap& heap = ws.heap;
-  heap.clear();
+  heap.clear(initial.size());
   MinQueue& low = ws.low;
   low = MinQueue{};
   // The queue is the union of three: the initial entries not yet popped, the radix heap and
@@ -464,8 +551,8 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   // A record (lo, hi) -> (version lo, version hi) can match again only while both are at those
   // versions (a merge bumps the version of both regions).
   const auto live = [&](std::uint64_t key, std::uint64_t value) {
-    return version[key >> 32] == static_cast<std::uint32_t>(value >> 32) &&
-           version[key & 0xFFFFFFFFU] == static_cast<std::uint32_t>(value);
+    return nodes[key >> 32].version == static_cast<std::uint32_t>(value >> 32) &&
+           nodes[key & 0xFFFFFFFFU].version == static_cast<std::uint32_t>(value);
   };
   // Records that the pair of roots (ra, rb) is re-evaluated at their current versions; false
   // when it already was (an entry of the pair at these versions is queued). The record lives
@@ -474,28 +561,33 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   // re-evaluation reads anyway. An owner with more live records than its slots keeps the rest
   // in `stamps`, keyed by the pair, valued by both versions.
   const auto reevaluated = [&](int ra, int rb) {
-    const bool a_owns = version[ra] != version[rb] ? version[ra] < version[rb] : ra < rb;
+    const bool a_owns =
+        nodes[ra].version != nodes[rb].version ? nodes[ra].version < nodes[rb].version : ra < rb;
     const int owner = a_owns ? ra : rb;
     const int partner = a_owns ? rb : ra;
-    const std::uint32_t vp = version[partner];
+    const std::uint32_t vp = nodes[partner].version;
     MergeRegion& o = regions[owner];
-    int free_slot = -1;
     for (int k = 0; k < MergeRegion::kPairSlots; ++k) {
-      const int q = o.pair_partner[k];
-      if (q == partner) {
+      if (o.pair_partner[k] == partner) {
         if (o.pair_version[k] == vp) return false;
         o.pair_version[k] = vp;
         return true;
       }
-      if (free_slot < 0 && (q < 0 || version[q] != o.pair_version[k])) free_slot = k;
     }
-    const std::uint64_t stamp = ra < rb
-                                    ? (static_cast<std::uint64_t>(version[ra]) << 32) | version[rb]
-                                    : (static_cast<std::uint64_t>(version[rb]) << 32) | version[ra];
+    const std::uint64_t stamp =
+        ra < rb ? (static_cast<std::uint64_t>(nodes[ra].version) << 32) | nodes[rb].version
+                : (static_cast<std::uint64_t>(nodes[rb].version) << 32) | nodes[ra].version;
     if (o.pairs_overflowed != 0) {
       // Already in the table (then it stays there)?
       const int found = stamps.find(pairKey(ra, rb), stamp);
       if (found >= 0) return found == 1;
+    }
+    // The first slot that is empty or whose record is dead (its partner has changed since):
+    // looked for only now, as it reads the partners' nodes.
+    int free_slot = -1;
+    for (int k = 0; k < MergeRegion::kPairSlots && free_slot < 0; ++k) {
+      const int q = o.pair_partner[k];
+      if (q < 0 || nodes[q].version != o.pair_version[k]) free_slot = k;
     }
     if (free_slot >= 0) {
       o.pair_partner[free_slot] = partner;
@@ -505,12 +597,33 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     o.pairs_overflowed = 1;
     return stamps.update(pairKey(ra, rb), stamp, live);
   };
+  // The root of i without shortening paths (for prefetching).
+  const auto peekRoot = [&](int i) {
+    while (nodes[i].parent != i) i = nodes[i].parent;
+    return i;
+  };
   for (;;) {
     const Source source = minimum().first;
     if (source == Source::kNone) break;
     QueueEntry top = pop(source);
-    const int ra = findRoot(parent, top.a);
-    const int rb = findRoot(parent, top.b);
+    // The entry after this one is the queue's minimum now (handling this one pushes nothing
+    // cheaper): fetch its regions' records while this one is handled. Its roots may change
+    // (this entry may merge them): then the fetch is merely wasted. A re-evaluated entry names
+    // the roots it was evaluated at, most often roots still: their nodes and records are
+    // fetched without waiting for the nodes; an initial entry names vertices, whose roots are
+    // looked up (their nodes are near the current entry's).
+    if (const auto [next_source, next] = minimum(); next != nullptr) {
+      const bool names_roots = next_source != Source::kInitial;
+      for (const int v : {next->a, next->b}) {
+        const int r = names_roots ? v : peekRoot(v);
+        const auto* line = reinterpret_cast<const char*>(&regions[static_cast<std::size_t>(r)]);
+        if (names_roots) __builtin_prefetch(&nodes[static_cast<std::size_t>(r)]);
+        __builtin_prefetch(line);
+        __builtin_prefetch(line + 64);
+      }
+    }
+    const int ra = findRoot(nodes, top.a);
+    const int rb = findRoot(nodes, top.b);
     if (ra == rb) continue;
     // Both regions are read below (records, moments): fetch their lines together.
     for (const int r : {ra, rb}) {
@@ -518,13 +631,15 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
       __builtin_prefetch(line);
       __builtin_prefetch(line + 64);
     }
-    if (ra != top.a || rb != top.b || version[ra] != top.va || version[rb] != top.vb) {
+    bool reevaluated_now = false;
+    if (ra != top.a || rb != top.b || nodes[ra].version != top.va || nodes[rb].version != top.vb) {
       // Stale. An entry of this pair at the current versions already queued: drop this one.
       if (!reevaluated(ra, rb)) continue;
-      const std::uint32_t va = version[ra];
-      const std::uint32_t vb = version[rb];
+      const std::uint32_t va = nodes[ra].version;
+      const std::uint32_t vb = nodes[rb].version;
       // Re-evaluate. Still the cheapest? Then it is current and merges now.
       top = {cost(ra, rb), ra, rb, va, vb};
+      reevaluated_now = true;
       const QueueEntry* next = minimum().second;
       if (next != nullptr && top.cost > next->cost) {
         push(top);
@@ -536,12 +651,13 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
     const int drop = keep == ra ? rb : ra;
     regions[keep].absorb(regions[drop]);
     if (wavy_px) excess[static_cast<std::size_t>(keep)] += excess[static_cast<std::size_t>(drop)];
-    regions[keep].error = unionFitError(regions[keep], MergeRegion{});
+    regions[keep].error =
+        reevaluated_now ? last_union_error : unionFitError(regions[keep], MergeRegion{});
     regions[keep].pair_partner.fill(-1);
     regions[keep].pairs_overflowed = 0;
-    ++version[keep];
-    ++version[drop];  // never a root again: its records die too
-    parent[drop] = keep;
+    ++nodes[keep].version;
+    ++nodes[drop].version;  // never a root again: its records die too
+    nodes[drop].parent = keep;
     ++out.merges;
   }
 
@@ -550,7 +666,7 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   compact.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (!mesh.vertex(i)) continue;
-    const int root = findRoot(parent, static_cast<int>(i));
+    const int root = findRoot(nodes, static_cast<int>(i));
     if (compact[root] < 0) {
       compact[root] = static_cast<int>(out.regions.size());
       out.regions.emplace_back();
