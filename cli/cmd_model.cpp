@@ -37,6 +37,8 @@ struct ModelOptions {
   bool refine_poses = false;
   bool no_tori = false;
   bool no_cones = false;
+  bool region_split = false;
+  bool plane_along_rays = false;
   double sigma_m = 0.0;
 };
 
@@ -82,6 +84,8 @@ void runModel(const ModelOptions& o) {
   for (const std::string& path : o.scans) frames.push_back(readPcd(path));
   modeling::ReconstructionParams params;
   params.extraction.cone.enabled = !o.no_cones;
+  params.region_split.enabled = o.region_split;
+  params.extraction.plane_residuals_along_rays = o.plane_along_rays;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -194,6 +198,13 @@ void runModel(const ModelOptions& o) {
     j["primitives"] = written["primitives"];
     if (written.contains("joints")) j["joints"] = written["joints"];
     j["pipe_runs"] = modeling::pipeRuns(world.joints);
+    for (const auto& s : result.region_splits) {
+      j["region_splits"].push_back({{"region", s.region},
+                                    {"new_region", s.new_region},
+                                    {"cylinder_points", s.cylinder_points},
+                                    {"remainder_points", s.remainder_points},
+                                    {"radius_m", s.radius_m}});
+    }
     for (const auto& m : result.split_cylinder_merges) {
       j["split_cylinder_merges"].push_back({{"id", m.kept_id}, {"pieces", m.absorbed_ids}});
     }
@@ -248,6 +259,12 @@ void runModel(const ModelOptions& o) {
     std::printf("  joint %s %s-%s at (%.3f, %.3f, %.3f) m\n", modeling::toString(j.kind).c_str(),
                 j.a.c_str(), j.b.c_str(), j.p_F.x(), j.p_F.y(), j.p_F.z());
   }
+  for (const auto& s : result.region_splits) {
+    std::printf(
+        "region %d: a cylinder of %zu points (r %.3f m) split off as region %d, %zu points "
+        "left\n",
+        s.region, s.cylinder_points, s.radius_m, s.new_region, s.remainder_points);
+  }
   for (const auto& m : result.split_cylinder_merges) {
     std::string pieces;
     for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
@@ -295,6 +312,14 @@ void addModelCommand(CLI::App& app) {
   cmd->add_flag("--no-cones", options->no_cones,
                 "Do not try tapered cylinders as cones (reducers): every curved region's "
                 "cylinder is kept as fitted (for comparisons)");
+  cmd->add_flag("--region-split", options->region_split,
+                "Search the regions whose cylinder was rejected for a cylinder to split off (a "
+                "pipe merged with its support post or its tee's branch; RANSAC over oriented "
+                "point pairs); more pipes found, and more false cylinders (README)");
+  cmd->add_flag("--plane-along-rays", options->plane_along_rays,
+                "Judge each cylinder against the plane fitted along the rays (as the cylinder "
+                "is) instead of the orthogonal least-squares plane; more pipes found, and more "
+                "false cylinders (README)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -174,6 +174,35 @@ double cylinderCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
   return std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, pts.size())));
 }
 
+/// The RMS along the rays from p_FS of the plane fitted along them (the maximum-likelihood
+/// plane for range noise): orthogonal least squares, then reweighted by 1 / cos^2 of each
+/// ray's incidence (a point's residual along its ray is its distance / cos), three times.
+double planeRmsAlongRays(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& p_FS) {
+  if (pts.size() < 3) return 0.0;
+  const Eigen::Vector3d first = pts.front();
+  std::vector<Eigen::Vector3d> ray(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) ray[i] = (pts[i] - p_FS).normalized();
+  std::vector<double> w(pts.size(), 1.0);
+  // cos of the incidence floored at 0.1 (84 deg): a grazing ray's range says little.
+  constexpr double kMinCos = 0.1;
+  double rms = 0.0;
+  for (int round = 0; round < 4; ++round) {
+    PlaneMoments pm;
+    for (std::size_t i = 0; i < pts.size(); ++i) pm.add(pts[i] - first, w[i]);
+    const PlaneFit fit = pm.fit();
+    const Eigen::Vector3d mean = pm.s / pm.w + first;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double c = std::max(kMinCos, std::abs(fit.normal_F.dot(ray[i])));
+      const double d = fit.normal_F.dot(pts[i] - mean) / c;
+      sum += d * d;
+      w[i] = 1.0 / (c * c);
+    }
+    rms = std::sqrt(sum / static_cast<double>(pts.size()));
+  }
+  return std::isfinite(rms) ? rms : 0.0;
+}
+
 CylinderFitResult reject(std::string reason) {
   CylinderFitResult r;
   r.reason = std::move(reason);
@@ -702,8 +731,15 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       continue;
     }
     // Compare with the plane through the same points, in the same units.
+    // The cylinder's residuals are along the rays (kAlongRay): so are the plane's, or a
+    // surface seen obliquely (whose orthogonal residuals are its range noise times the
+    // incidence cosine) would pass for flatter than its noise.
+    const bool along_rays =
+        params.plane_residuals_along_rays && params.refinement == CylinderRefinement::kAlongRay;
     double plane_rms_cmp = plane_rms;
-    if (use_raw) {
+    if (along_rays) {
+      plane_rms_cmp = planeRmsAlongRays(use_raw ? raw_points[k] : pts, mesh.p_FS);
+    } else if (use_raw) {
       PlaneMoments raw;
       for (const auto& p : raw_points[k]) raw.add(p - first);
       plane_rms_cmp = std::sqrt(raw.fitError() / std::max(1.0, raw.w));

@@ -139,6 +139,38 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
       extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
   out.timings.push_back(clock.lap("primitive extraction"));
   throwIfCancelled("modeling (after primitive extraction)");
+  if (params.region_split.enabled) {
+    // Regions tried without a split, and the split-off parts, are not searched again; a
+    // remainder is (it can hold another pipe).
+    std::vector<char> done(quadric.regions.size(), 0);
+    for (int round = 0; round < params.region_split.max_rounds; ++round) {
+      std::vector<char> curved(quadric.regions.size(), 0);
+      for (const Primitive& p : extraction.primitives) {
+        if (p.region >= 0 && !std::holds_alternative<PlanePrimitive>(p.shape) &&
+            !std::holds_alternative<QuadricPrimitive>(p.shape))
+          curved[p.region] = 1;
+      }
+      std::vector<int> candidates;
+      for (const RejectedCandidate& r : extraction.rejected) {
+        if (r.kind != "cylinder" || r.region < 0 || curved[r.region] || done[r.region]) continue;
+        if (r.point_count < params.region_split.min_region_points) continue;
+        // No curvature to look for.
+        if (r.reason.rfind("a plane explains the points within the noise", 0) == 0) continue;
+        done[r.region] = 1;
+        candidates.push_back(r.region);
+      }
+      const auto splits =
+          splitMixedRegions(out.mesh, quadric, candidates, params.region_split, params.extraction);
+      if (splits.empty()) break;
+      done.resize(quadric.regions.size(), 1);
+      for (const RegionSplit& s : splits) done[s.region] = 0;
+      out.region_splits.insert(out.region_splits.end(), splits.begin(), splits.end());
+      extraction = extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
+      throwIfCancelled("modeling (after region split)");
+    }
+    out.quadric_regions = quadric.regions.size();
+    out.timings.push_back(clock.lap("region split"));
+  }
   out.primitives = std::move(extraction.primitives);
   findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);
   if (params.merge_split_cylinders) {

@@ -101,6 +101,39 @@ TEST(Reconstruct, TiltedPlaneAtPaperNoise) {
   EXPECT_GE(pl->boundary_F.size(), 3u);
 }
 
+// The opt-in plane along the rays (ExtractionParams::plane_residuals_along_rays): a plane seen
+// at 70 deg incidence, whose range noise is three times its orthogonal scatter, and a box
+// corner are still no cylinders.
+TEST(Reconstruct, PlanesFittedAlongTheRaysAreStillNoCylinders) {
+  ReconstructionParams params;
+  params.extraction.plane_residuals_along_rays = true;
+  const Eigen::Vector3d n =
+      Eigen::Vector3d(-std::cos(70 * kDeg), std::sin(70 * kDeg), 0.0).normalized();
+  const Eigen::Vector3d u = n.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d v = n.cross(u);
+  Scene oblique;
+  oblique.rectangles.push_back({Eigen::Vector3d(5.0, 0.0, 0.0), u, v, 6, 4});
+  for (std::uint64_t seed : {3u, 4u}) {
+    const ModelResult r = reconstruct(
+        testing::scanFrames(oblique, smallScanner(kPaperSigmaM), kPaperFrames, seed), params);
+    EXPECT_TRUE(cylinders(r).empty()) << "seed " << seed << ": an oblique plane";
+    EXPECT_NE(matchPlane(r, n), nullptr) << "seed " << seed;
+  }
+  const Eigen::Vector3d n1 = Eigen::Vector3d(-1, -1, 0).normalized();
+  const Eigen::Vector3d n2 = Eigen::Vector3d(-1, 1, 0).normalized();
+  const Eigen::Vector3d corner(5.0, 0, 0);
+  const Eigen::Vector3d d1 = Eigen::Vector3d(1, -1, 0).normalized();
+  const Eigen::Vector3d d2 = Eigen::Vector3d(1, 1, 0).normalized();
+  Scene crease;
+  crease.rectangles.push_back({corner + 0.75 * d1, d1, Eigen::Vector3d::UnitZ(), 0.75, 1.5});
+  crease.rectangles.push_back({corner + 0.75 * d2, d2, Eigen::Vector3d::UnitZ(), 0.75, 1.5});
+  const ModelResult r =
+      reconstruct(testing::scanFrames(crease, smallScanner(kPaperSigmaM), kPaperFrames, 5), params);
+  EXPECT_TRUE(cylinders(r).empty()) << "a crease is not a pipe";
+  EXPECT_NE(matchPlane(r, n1), nullptr);
+  EXPECT_NE(matchPlane(r, n2), nullptr);
+}
+
 TEST(Reconstruct, TwoPlanesAtACrease) {
   // A box corner seen from outside: two faces meeting at 90 degrees, 5 m away.
   const Eigen::Vector3d n1 = Eigen::Vector3d(-1, -1, 0).normalized();

@@ -52,6 +52,16 @@ struct ExtractionParams {
   /// with 2 extra parameters under the plane hypothesis; the noise bound keeps a cylinder fitted
   /// into correlated noise from looking significant) must exceed this. Range > 0. Default 30.
   double min_cylinder_gain = 30.0;
+  /// The plane of that comparison is fitted and measured along the rays from the sensor, like
+  /// the cylinder (kAlongRay; the maximum-likelihood plane for range noise). False: the
+  /// orthogonal least-squares plane, whose residuals are the range noise times the incidence
+  /// cosine, so that a pipe's oblique flanks made it look flatter than the noise the cylinder
+  /// is judged against. Ignored (orthogonal) for the other refinements. Default false (the
+  /// orthogonal plane): along the rays, measured on synthetic scans (session 6), found 9 more
+  /// of the testbed's 48 visible pipes over seeds 1-12 but 9 more false cylinders (a 1" pipe
+  /// at r 11.7 cm, a 10 cm square post as r 18 cm), so it is opt-in
+  /// (`artisan model --plane-along-rays`).
+  bool plane_residuals_along_rays = false;
   /// ... and not explained significantly better by two planes meeting at a corner (a box's or
   /// an I-beam's edge seen obliquely), compared in the cylinder's cross-section: the cylinder
   /// is rejected when its own cross-section RMS is above the region noise and

@@ -14,6 +14,7 @@
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/mesh.h"
 #include "artisan/modeling/range_image.h"
+#include "artisan/modeling/region_split.h"
 #include "artisan/modeling/segmentation.h"
 #include "artisan/modeling/support.h"
 #include "artisan/modeling/torus.h"
@@ -40,6 +41,10 @@ struct ReconstructionParams {
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
+  /// Regions whose cylinder extraction rejected are searched for a dominant cylinder, split
+  /// off and extracted again (region_split.h): a pipe merged with its support post or the
+  /// branch of its tee.
+  RegionSplitParams region_split;
   /// One object split into several cylinders (a tank behind a pipe, a pipe behind a support)
   /// is merged into one before the support refinement refits it (mergeSplitCylinders), and
   /// again after it: pieces whose first fits differed can converge on the same object.
@@ -76,6 +81,8 @@ struct ModelResult {
   std::size_t planar_regions = 0;
   std::size_t quadric_regions = 0;
   std::vector<StageTiming> timings;
+  /// The regions split by the consensus cylinder search (empty when none or disabled).
+  std::vector<RegionSplit> region_splits;
   /// The cylinders merged from pieces of one object (empty when none or disabled).
   std::vector<SplitCylinderMerge> split_cylinder_merges;
   /// What the support refinement did to each cylinder (empty when disabled).

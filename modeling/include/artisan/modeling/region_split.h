@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// Beyond the paper: a quadric region whose cylinder is rejected may hold a pipe merged with
+/// what touches it (a support post under it, the branch of a tee, a flat face behind it). The
+/// quadric merge admits such a union when a general quadric fits it within the threshold; no
+/// cylinder explains it. This stage looks inside each such region for its dominant cylinder by
+/// consensus (RANSAC over oriented point pairs on the mesh, Schnabel et al. 2007's cylinder
+/// hypothesis), refines it on its inliers, and splits the largest mesh-connected set of inliers
+/// off as a region of its own. Extraction then judges the parts with its usual tests: the
+/// split only proposes; no cylinder is accepted here.
+///
+/// Deterministic: the sampling's generator is seeded from `seed` and the region label.
+
+#include <cstddef>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "artisan/modeling/extraction.h"
+#include "artisan/modeling/mesh.h"
+#include "artisan/modeling/segmentation.h"
+
+namespace artisan::modeling {
+
+struct RegionSplitParams {
+  /// Off (default): the paper's chain, each quadric region one candidate. On, measured on
+  /// synthetic scans (session 6): more pipes found in the IODOX cell (13 -> 15 of 42 over three
+  /// views) but more false cylinders on the testbed (1 -> 6 over seeds 1-12), so it is opt-in
+  /// (`artisan model --region-split`).
+  bool enabled = false;
+  /// Regions with fewer points are not searched: a split must leave a cylinder-sized part and
+  /// a remainder. Default 60 (twice ExtractionParams::min_cylinder_points). >= 18.
+  std::size_t min_region_points = 60;
+  /// Oriented point pairs sampled per region (each one cylinder hypothesis). Default 256: a
+  /// pipe holding a third of a region's points is hit by a good pair with probability
+  /// 1 - (1 - 0.3^2 * 0.5)^256 > 0.99999. >= 1.
+  int hypotheses = 256;
+  /// The second point of a pair lies within this many pixels (rows and columns) of the first:
+  /// pairs on one surface are likelier nearby. Default 6. >= 1.
+  int pair_window_px = 6;
+  /// The two normals of a pair at least this far apart: the axis n1 x n2 is ill-conditioned
+  /// for near-parallel normals. Default 15 deg. Range (0, pi/2).
+  double min_pair_angle_rad = 15.0 * std::numbers::pi / 180.0;
+  /// A point is an inlier of a hypothesis when its distance from the surface is within this
+  /// many of its vertex noise sigma ... Default 3. > 0.
+  double inlier_sigma = 3.0;
+  /// ... and its mesh normal within this angle of the radial direction. Default 45 deg (the
+  /// 1-ring normals of a noisy, smoothed pipe a few pixels wide scatter by tens of degrees).
+  /// Range (0, pi/2].
+  double max_normal_angle_rad = 45.0 * std::numbers::pi / 180.0;
+  /// Refits of the best hypothesis on its inliers (fitCylinder), each followed by a new inlier
+  /// set: a long pipe's inliers under a hypothesis whose axis is a few degrees off end short of
+  /// its ends. Default 2. >= 0.
+  int refinements = 2;
+  /// The split is made only when the cylinder part holds at least min_cylinder_points (of the
+  /// extraction) and the remainder at least this fraction of the region: a cylinder on
+  /// (nearly) the whole region was already judged. Default 0.05. Range (0, 1).
+  double min_remainder_fraction = 0.05;
+  /// Rounds of split + extraction: a remainder can hold another pipe (a tee's branch).
+  /// Default 3. >= 1.
+  int max_rounds = 3;
+  std::uint32_t seed = 1;
+};
+
+/// One split: `cylinder_points` of quadric region `region` moved to the new region
+/// `new_region`; `remainder_points` stay.
+struct RegionSplit {
+  int region = -1;
+  int new_region = -1;
+  std::size_t cylinder_points = 0;
+  std::size_t remainder_points = 0;
+  double radius_m = 0.0;  ///< the consensus cylinder's radius (its refit on the inliers)
+};
+
+/// Searches each of `candidates` (quadric region labels) for a dominant cylinder and splits it
+/// off (appending a region to `quadrics`, relabelling its pixels). Returns the splits made.
+/// `extraction` supplies the radius bounds and min_cylinder_points. Throws artisan::Error on
+/// out-of-range parameters or a candidate label outside `quadrics`.
+std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmentation& quadrics,
+                                           const std::vector<int>& candidates,
+                                           const RegionSplitParams& params,
+                                           const ExtractionParams& extraction);
+
+}  // namespace artisan::modeling
