@@ -522,6 +522,25 @@ bool isFilletFace(const CylinderPrimitive& c, const PlanePrimitive& pl,
   return 2 * on < plane_pts.size();
 }
 
+/// The fraction of [t_min, t_max] that the sorted, distinct axial positions `t` cover, gaps up
+/// to three times their median spacing bridged (a boundary line of pixels covers its length).
+double axialCoverage(std::vector<double> t, double t_min, double t_max) {
+  if (!(t_max > t_min)) return 0.0;
+  for (double& v : t) v = std::clamp(v, t_min, t_max);
+  std::sort(t.begin(), t.end());
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  if (t.size() < 2) return 0.0;
+  std::vector<double> gaps(t.size() - 1);
+  for (std::size_t k = 0; k + 1 < t.size(); ++k) gaps[k] = t[k + 1] - t[k];
+  std::vector<double> sorted = gaps;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  const double bridge = 3.0 * sorted[sorted.size() / 2];
+  double covered = 0.0;
+  for (double g : gaps) covered += g <= bridge ? g : 0.0;
+  return covered / (t_max - t_min);
+}
+
 /// Moves the cylinders that are rounded edges of flat faces (ExtractionParams::reject_fillets)
 /// from `out.primitives` to `out.rejected`.
 void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
@@ -542,6 +561,7 @@ void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
   struct Boundary {
     std::size_t links = 0;
     Eigen::Vector3d radial_sum_F = Eigen::Vector3d::Zero();
+    std::vector<double> axial_m;  ///< the cylinder pixels' positions along its axis
   };
   std::unordered_map<int, std::unordered_map<int, Boundary>> boundaries;
   for (std::size_t i = 0; i < mesh.size(); ++i) {
@@ -550,8 +570,8 @@ void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
     if (cyl == cylinder_of.end()) continue;
     const auto& c = std::get<CylinderPrimitive>(out.primitives[cyl->second].shape);
     const Eigen::Vector3d q = mesh.p_FP[i] - c.axis_point_F;
-    const Eigen::Vector3d radial =
-        (q - q.dot(c.axis_direction_F) * c.axis_direction_F).normalized();
+    const double axial_m = q.dot(c.axis_direction_F);
+    const Eigen::Vector3d radial = (q - axial_m * c.axis_direction_F).normalized();
     const int row = static_cast<int>(i / static_cast<std::size_t>(mesh.width));
     const int col = static_cast<int>(i % static_cast<std::size_t>(mesh.width));
     for (int k = 0; k < 8; ++k) {
@@ -560,6 +580,7 @@ void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
       if (b < 0 || b == a) continue;
       Boundary& boundary = boundaries[a][b];
       ++boundary.links;
+      boundary.axial_m.push_back(axial_m);
       if (radial.allFinite()) boundary.radial_sum_F += radial;
     }
   }
@@ -579,6 +600,9 @@ void rejectFillets(const GridMesh& mesh, const std::vector<int>& labels,
       const Eigen::Vector3d& n_F = std::get<PlanePrimitive>(pp.shape).normal_F;
       if (boundary.radial_sum_F.normalized().dot(n_F) <
           std::cos(params.fillet_max_boundary_angle_rad))
+        continue;
+      if (axialCoverage(boundary.axial_m, c.extent_min_m, c.extent_max_m) <
+          params.fillet_min_axial_coverage)
         continue;
       if (!isFilletFace(c, std::get<PlanePrimitive>(pp.shape),
                         points[static_cast<std::size_t>(neighbour)], tol_m, 3.0 * noise_m,
@@ -624,16 +648,18 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   ARTISAN_THROW_UNLESS(params.min_cylinder_gain > 0 && params.max_corner_gain > 0,
                        "extraction: min_cylinder_gain and max_corner_gain must be > 0, got ",
                        params.min_cylinder_gain, ", ", params.max_corner_gain);
-  ARTISAN_THROW_UNLESS(params.fillet_max_angle_rad > 0 &&
-                           params.fillet_max_angle_rad < std::numbers::pi / 2 &&
-                           params.fillet_tolerance_radii > 0 && params.min_fillet_links >= 1 &&
-                           params.fillet_max_boundary_angle_rad > 0 &&
-                           params.fillet_max_boundary_angle_rad < std::numbers::pi,
-                       "extraction: need 0 < fillet_max_angle_rad < pi/2, fillet_tolerance_radii "
-                       "> 0, min_fillet_links >= 1 and 0 < fillet_max_boundary_angle_rad < pi, "
-                       "got ",
-                       params.fillet_max_angle_rad, ", ", params.fillet_tolerance_radii, ", ",
-                       params.min_fillet_links, ", ", params.fillet_max_boundary_angle_rad);
+  ARTISAN_THROW_UNLESS(
+      params.fillet_max_angle_rad > 0 && params.fillet_max_angle_rad < std::numbers::pi / 2 &&
+          params.fillet_tolerance_radii > 0 && params.min_fillet_links >= 1 &&
+          params.fillet_max_boundary_angle_rad > 0 &&
+          params.fillet_max_boundary_angle_rad < std::numbers::pi &&
+          params.fillet_min_axial_coverage > 0 && params.fillet_min_axial_coverage <= 1,
+      "extraction: need 0 < fillet_max_angle_rad < pi/2, fillet_tolerance_radii "
+      "> 0, min_fillet_links >= 1, 0 < fillet_max_boundary_angle_rad < pi and "
+      "0 < fillet_min_axial_coverage <= 1, got ",
+      params.fillet_max_angle_rad, ", ", params.fillet_tolerance_radii, ", ",
+      params.min_fillet_links, ", ", params.fillet_max_boundary_angle_rad, ", ",
+      params.fillet_min_axial_coverage);
   Extraction out;
   std::vector<std::vector<Eigen::Vector3d>> points(quadrics.regions.size());
   std::vector<std::vector<Eigen::Vector3d>> raw_points(quadrics.regions.size());

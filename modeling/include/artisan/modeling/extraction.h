@@ -76,13 +76,18 @@ struct ExtractionParams {
   /// beyond it (fewer than half of the plane's points lie on the cylinder's surface; a strip of
   /// a large tank that segmented as a plane lies on it), and meets it at the tangent line (the
   /// mean radial direction of the shared boundary within fillet_max_boundary_angle_rad of the
-  /// plane's normal). A pipe beside a wall or on a floor has its axis in front of that plane,
-  /// so it passes. Set `reject_fillets` false to keep them.
+  /// plane's normal), along the edge (the cylinder's pixels on the shared boundary cover at
+  /// least fillet_min_axial_coverage of its extent along the axis, gaps up to three times their
+  /// median spacing bridged: a face rounds into an edge along the edge's length, while support
+  /// posts touching a pipe from below meet it over the posts' widths only). A pipe beside a wall
+  /// or on a floor has its axis in front of that plane, so it passes. Set `reject_fillets`
+  /// false to keep them.
   bool reject_fillets = true;
   double fillet_max_angle_rad = 10.0 * 3.14159265358979323846 / 180.0;           ///< (0, pi/2)
   double fillet_tolerance_radii = 0.25;                                          ///< > 0
   double fillet_max_boundary_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  ///< (0, pi)
   std::size_t min_fillet_links = 3;                                              ///< >= 1
+  double fillet_min_axial_coverage = 0.5;                                        ///< (0, 1]
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
   double max_plane_rms_sigma = 2.0;
