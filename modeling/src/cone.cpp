@@ -462,13 +462,7 @@ CylinderFitResult relaxedCylinder(const std::vector<Eigen::Vector3d>& points,
                                   const Eigen::Vector3d& p_FS, double sigma_m,
                                   const ExtractionParams& params,
                                   const std::vector<Eigen::Vector3d>* normals_F) {
-  ExtractionParams relaxed = params;
-  relaxed.min_cylinder_points = std::min<std::size_t>(relaxed.min_cylinder_points, points.size());
-  relaxed.min_arc_rad = 0.0;
-  relaxed.min_length_over_radius = 0.0;
-  relaxed.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
-  relaxed.min_radius_m = 1e-6;
-  relaxed.max_radius_m = 1e3;
+  const ExtractionParams relaxed = withCylinderAcceptanceOff(params, points.size());
   return fitCylinder(points, p_FS, sigma_m, relaxed, normals_F);
 }
 

@@ -497,8 +497,25 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
     return reject("cylinder does not explain the points: rms " + format(out.rms_m) + " m > " +
                   format(params.max_cylinder_rms_sigma) + " sigma (" + format(sigma_m) + " m)");
   }
+  if (std::isfinite(out.sigma_radius_m) &&
+      out.sigma_radius_m > params.max_radius_sigma_ratio * model.radius) {
+    return reject("radius not determined by the points: sigma " + format(out.sigma_radius_m) +
+                  " m for radius " + format(model.radius) + " m (over " +
+                  format(params.max_radius_sigma_ratio) + " of it)");
+  }
   out.ok = true;
   return out;
+}
+
+ExtractionParams withCylinderAcceptanceOff(ExtractionParams params, std::size_t n_points) {
+  params.min_cylinder_points = std::min(params.min_cylinder_points, n_points);
+  params.min_arc_rad = 0.0;
+  params.min_length_over_radius = 0.0;
+  params.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
+  params.max_radius_sigma_ratio = std::numeric_limits<double>::infinity();
+  params.min_radius_m = 1e-6;
+  params.max_radius_m = 1e3;
+  return params;
 }
 
 namespace {
@@ -645,6 +662,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                        params.min_radius_m, ", ", params.max_radius_m);
   ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
                        "extraction: sigma_m must be > 0, got ", sigma_m);
+  ARTISAN_THROW_UNLESS(params.max_radius_sigma_ratio > 0,
+                       "extraction: max_radius_sigma_ratio must be > 0, got ",
+                       params.max_radius_sigma_ratio);
   ARTISAN_THROW_UNLESS(params.min_cylinder_gain > 0 && params.max_corner_gain > 0,
                        "extraction: min_cylinder_gain and max_corner_gain must be > 0, got ",
                        params.min_cylinder_gain, ", ", params.max_corner_gain);

@@ -295,13 +295,7 @@ SphereDecision classifySphere(const std::vector<Eigen::Vector3d>& points,
   }
   // The rival cylinder: fitCylinder with its acceptance tests relaxed (any arc, length, radius
   // and RMS), so that only how well it explains the points counts.
-  ExtractionParams relaxed = params;
-  relaxed.min_cylinder_points = std::min<std::size_t>(relaxed.min_cylinder_points, points.size());
-  relaxed.min_arc_rad = 0.0;
-  relaxed.min_length_over_radius = 0.0;
-  relaxed.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
-  relaxed.min_radius_m = 1e-6;
-  relaxed.max_radius_m = 1e3;
+  const ExtractionParams relaxed = withCylinderAcceptanceOff(params, points.size());
   const CylinderFitResult cyl = fitCylinder(points, p_FS, sigma_m, relaxed, normals_F);
   if (cyl.ok) {
     const double cyl_gain = gainOver(cyl.rms_m);

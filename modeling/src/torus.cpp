@@ -1036,13 +1036,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
       }
       decision.gain_over_cylinders = gainOver(std::sqrt(cyl_sq / static_cast<double>(n)));
       decision.gain_over_plane = gainOver(planeRms(h_sel.points));
-      ExtractionParams relaxed;
-      relaxed.min_cylinder_points = std::min<std::size_t>(relaxed.min_cylinder_points, n);
-      relaxed.min_arc_rad = 0.0;
-      relaxed.min_length_over_radius = 0.0;
-      relaxed.max_cylinder_rms_sigma = std::numeric_limits<double>::max();
-      relaxed.min_radius_m = 1e-6;
-      relaxed.max_radius_m = 1e3;
+      ExtractionParams relaxed = withCylinderAcceptanceOff(ExtractionParams{}, n);
       relaxed.sphere.enabled = false;
       const CylinderFitResult cyl = fitCylinder(h_sel.points, image.p_FS, fit_sigma, relaxed);
       decision.gain_over_cylinder =

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/twin/collision_world.h"
 #include "artisan/twin/evaluation.h"
@@ -201,10 +202,9 @@ TEST(ConeExport, UrdfSdfEncloseItMjcfAndMeshesKeepTheTaper) {
   const double exact = std::numbers::pi * 0.4 / 3.0 * (0.15 * 0.15 + 0.15 * 0.08 + 0.08 * 0.08);
   EXPECT_GT(volume, 0.99 * exact);
   EXPECT_LT(volume, exact);
-  const auto path = std::filesystem::temp_directory_path() / "artisan-cone-test.stl";
+  const auto path = test_files::scratchDir("cone", "mesh") / "world.stl";
   exportMesh(world, path);
   EXPECT_GT(std::filesystem::file_size(path), 1000u);
-  std::filesystem::remove(path);
 }
 
 TEST(ConeEvaluation, EndRadiusErrorsAxisAndFalseCones) {

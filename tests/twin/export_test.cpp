@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 
 namespace artisan::twin {
@@ -58,8 +59,7 @@ TEST(Solids, PlaneBecomesASlabBehindTheSurface) {
 }
 
 TEST(Export, UrdfPassesCheckUrdf) {
-  const auto dir = std::filesystem::temp_directory_path() / "artisan_export_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = test_files::scratchDir("export", "urdf");
   const auto urdf = dir / "world.urdf";
   exportUrdf(pipeAndWall(), urdf);
   if (std::system("command -v check_urdf >/dev/null 2>&1") != 0) {
@@ -81,8 +81,7 @@ TEST(Export, SdfAndMjcfNameEverySolid) {
 }
 
 TEST(Export, MeshRoundTripsThroughAssimp) {
-  const auto dir = std::filesystem::temp_directory_path() / "artisan_export_test";
-  std::filesystem::create_directories(dir);
+  const auto dir = test_files::scratchDir("export", "mesh");
   for (const char* name : {"world.obj", "world.stl", "world.ply", "world.glb"}) {
     SCOPED_TRACE(name);
     const auto path = dir / name;

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/common/png.h"
 #include "artisan/twin/scene_mesh.h"
@@ -384,13 +385,12 @@ TEST(Render, SideBySideAndPngRoundTrip) {
   EXPECT_EQ(both.at(75, 20), right.at(15, 20));
   EXPECT_THROW(sideBySide(left, render(ViewContent{}, unlit(30, 41, cameraOnX(5, 40)))), Error);
 
-  const auto path = std::filesystem::temp_directory_path() / "artisan_render_test.png";
+  const auto path = test_files::scratchDir("render", "png") / "both.png";
   writePng(both, path);
   const Image8 read = readPng8(path);
   EXPECT_EQ(read.width, 90);
   EXPECT_EQ(read.height, 40);
   EXPECT_EQ(read.pixels, both.rgb);
-  std::filesystem::remove(path);
 }
 
 // ---- display tessellation of ground-truth scenes ----

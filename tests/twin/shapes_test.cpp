@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/twin/collision_world.h"
 #include "artisan/twin/evaluation.h"
@@ -215,10 +216,9 @@ TEST(ShapesExport, SphereMeshIsClosedAndOnTheSurface) {
   const double exact = 4.0 / 3.0 * std::numbers::pi * std::pow(0.25, 3);
   EXPECT_GT(volume, 0.95 * exact);
   EXPECT_LT(volume, exact);
-  const auto path = std::filesystem::temp_directory_path() / "artisan-shapes-test.obj";
+  const auto path = test_files::scratchDir("shapes", "mesh") / "world.obj";
   exportMesh(sampleWorld(), path);
   EXPECT_GT(std::filesystem::file_size(path), 1000u);
-  std::filesystem::remove(path);
 }
 
 TEST(ShapesRender, SphereAndBoxAreDrawnInTheirColours) {

@@ -13,6 +13,7 @@
 #include <random>
 #include <string>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 #include "artisan/scenes/geometry.h"
 #include "artisan/twin/collision_world.h"
@@ -166,9 +167,7 @@ TEST(TorusExport, UrdfSdfMjcfReferToTheElbowMeshWrittenBesideTheFile) {
   EXPECT_NE(mjcf.find("<mesh name=\"tor-1\" file=\"artisan_world.tor-1.stl\"/>"), std::string::npos)
       << mjcf;
   EXPECT_NE(mjcf.find("type=\"mesh\" mesh=\"tor-1\""), std::string::npos) << mjcf;
-  const auto dir = std::filesystem::temp_directory_path() / "artisan-torus-export-test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = test_files::scratchDir("torus", "export");
   exportUrdf(world, dir / "cell.urdf");
   std::ifstream in(dir / "cell.urdf");
   const std::string urdf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

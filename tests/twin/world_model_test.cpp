@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "../test_files.h"
 #include "artisan/common/error.h"
 
 namespace artisan::twin {
@@ -87,10 +88,9 @@ TEST(WorldModel, PipeJointsRoundTripAndAreFoundByConnectPipes) {
 }
 
 TEST(WorldModel, SaveAndLoadFile) {
-  const auto path = std::filesystem::temp_directory_path() / "artisan_world_model_test.json";
+  const auto path = test_files::scratchDir("world_model", "round_trip") / "world.json";
   saveWorld(sampleWorld(), path);
   EXPECT_EQ(loadWorld(path).primitives.size(), 2u);
-  std::filesystem::remove(path);
 }
 
 struct BadCase {

@@ -47,6 +47,15 @@ struct ExtractionParams {
   double min_length_over_radius = 1.0;
   /// The refined cylinder must explain the points: RMS residual <= this many sigma. > 0.
   double max_cylinder_rms_sigma = 3.0;
+  /// ... and its points must determine the radius: the fit's sigma of the radius (from its
+  /// covariance) at most this fraction of the radius, i.e. the curvature 1 / r is non-zero at
+  /// 1 / ratio sigmas. A strip of pixels one or two wide along a thin pipe, or a few dozen points
+  /// on a wall, is explained by any radius from the true one to metres (a line is tangent to
+  /// every cylinder); the fit then settles anywhere in that valley. Measured on the testbed at
+  /// the paper's noise (seeds 1-3, session 7): such fits had sigma_r / r of 0.25-1.5 (a 1" pipe
+  /// fitted at r 11.7-17 cm, 30 wall points at r 20 cm); every pipe found had 0.08 or less.
+  /// Range > 0; infinity turns the test off. Default 1/3 (3 sigma).
+  double max_radius_sigma_ratio = 1.0 / 3.0;
   /// ... and significantly better than the plane through the same points: the residual
   /// reduction n (rms_plane^2 - s^2) / s^2 with s = max(rms_cyl, region noise) (a chi-square
   /// with 2 extra parameters under the plane hypothesis; the noise bound keeps a cylinder fitted
@@ -159,6 +168,11 @@ QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
 /// smallest-|eigenvalue| direction and, when `normals_F` is given, the direction most
 /// perpendicular to the surface normals (robust when the partial-view quadric is not a
 /// cylinder at high noise), and keeps the lowest RMS.
+/// `params` with fitCylinder's acceptance tests off (any arc, length, radius, RMS and radius
+/// sigma; at least `n_points` points): for a rival or starting cylinder, judged only by how
+/// well it explains the points.
+ExtractionParams withCylinderAcceptanceOff(ExtractionParams params, std::size_t n_points);
+
 CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points_F,
                               const Eigen::Vector3d& p_FS, double sigma_m,
                               const ExtractionParams& params,
