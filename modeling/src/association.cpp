@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <unordered_map>
+#include <utility>
 #include <variant>
 
 #include "artisan/common/error.h"
@@ -19,24 +20,22 @@ double distanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
   return (d - d.dot(dir) * dir).norm();
 }
 
-}  // namespace
-
-void validate(const CylinderAssociationParams& p) {
-  ARTISAN_THROW_UNLESS(p.max_axis_angle_rad > 0 && p.max_axis_angle_rad <= std::numbers::pi / 2,
-                       "max_axis_angle_rad must be in (0, pi/2], got ", p.max_axis_angle_rad);
-  ARTISAN_THROW_UNLESS(p.max_axis_distance_m > 0, "max_axis_distance_m must be > 0, got ",
-                       p.max_axis_distance_m);
-  ARTISAN_THROW_UNLESS(p.max_radius_difference_m > 0, "max_radius_difference_m must be > 0, got ",
-                       p.max_radius_difference_m);
-  ARTISAN_THROW_UNLESS(p.max_extent_gap_m >= 0, "max_extent_gap_m must be >= 0, got ",
-                       p.max_extent_gap_m);
-  ARTISAN_THROW_UNLESS(p.max_axis_distance_radius_fraction >= 0,
-                       "max_axis_distance_radius_fraction must be >= 0, got ",
-                       p.max_axis_distance_radius_fraction);
+/// a's axis interval between a's segment and b's, [lo, hi] in a's axial coordinate (empty,
+/// lo >= hi, when they overlap).
+std::pair<double, double> axialGap(const CylinderPrimitive& a, const CylinderPrimitive& b) {
+  const double b0 = (b.axis_point_F - a.axis_point_F).dot(a.axis_direction_F);
+  const double sign = a.axis_direction_F.dot(b.axis_direction_F) >= 0 ? 1.0 : -1.0;
+  // b's point at parameter t is at b0 + sign * t on a's axis (fusion had sign applied twice
+  // here until the merge test below caught it: anti-parallel pieces never overlapped).
+  const double lo_b = b0 + std::min(sign * b.extent_min_m, sign * b.extent_max_m);
+  const double hi_b = b0 + std::max(sign * b.extent_min_m, sign * b.extent_max_m);
+  if (lo_b - a.extent_max_m >= a.extent_min_m - hi_b) return {a.extent_max_m, lo_b};
+  return {hi_b, a.extent_min_m};
 }
 
-bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
-                  const CylinderAssociationParams& p) {
+/// Axes parallel and coincident and radii alike: every test of sameCylinder but the gap.
+bool coaxial(const CylinderPrimitive& a, const CylinderPrimitive& b,
+             const CylinderAssociationParams& p) {
   const double cos_angle = std::abs(a.axis_direction_F.dot(b.axis_direction_F));
   if (cos_angle < std::cos(p.max_axis_angle_rad)) return false;
   if (std::abs(a.radius_m - b.radius_m) > p.max_radius_difference_m) return false;
@@ -48,22 +47,82 @@ bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
   const Eigen::Vector3d mid_b =
       b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * b.axis_direction_F;
   if (distanceToLine(mid_a, b.axis_point_F, b.axis_direction_F) > gate) return false;
-  if (distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) > gate) return false;
-  // Axial overlap, both on a's axis.
-  const double b0 = (b.axis_point_F - a.axis_point_F).dot(a.axis_direction_F);
-  const double sign = a.axis_direction_F.dot(b.axis_direction_F) >= 0 ? 1.0 : -1.0;
-  // b's point at parameter t is at b0 + sign * t on a's axis (fusion had sign applied twice
-  // here until the merge test below caught it: anti-parallel pieces never overlapped).
-  const double lo_b = b0 + std::min(sign * b.extent_min_m, sign * b.extent_max_m);
-  const double hi_b = b0 + std::max(sign * b.extent_min_m, sign * b.extent_max_m);
-  const double gap = std::max(lo_b - a.extent_max_m, a.extent_min_m - hi_b);
-  return gap <= p.max_extent_gap_m;
+  return distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) <= gate;
+}
+
+/// Whether the view hides the axial interval [lo, hi] of a's axis (radius: the pieces' mean):
+/// the pixels whose rays first meet that part of the cylinder measure it or something in front
+/// of it, not beyond it (CylinderAssociationParams::max_occluded_gap_m).
+bool gapHidden(const CylinderPrimitive& a, double radius_m, double lo, double hi,
+               const GridMesh& mesh, const CylinderAssociationParams& p) {
+  const Eigen::Vector3d& d = a.axis_direction_F;
+  const Eigen::Vector3d w = mesh.p_FS - a.axis_point_F;
+  const Eigen::Vector3d w_perp = w - w.dot(d) * d;
+  const double c = w_perp.squaredNorm() - radius_m * radius_m;
+  if (c <= 0) return false;  // the sensor inside the cylinder: no view of it
+  std::size_t rays = 0, beyond = 0;
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const Eigen::Vector3d& q = mesh.p_FP[i];
+    if (!q.allFinite()) continue;
+    const double range = (q - mesh.p_FS).norm();
+    if (!(range > 0)) continue;
+    const Eigen::Vector3d u = (q - mesh.p_FS) / range;
+    const Eigen::Vector3d u_perp = u - u.dot(d) * d;
+    const double qa = u_perp.squaredNorm();
+    const double qb = 2.0 * u_perp.dot(w_perp);
+    const double disc = qb * qb - 4.0 * qa * c;
+    if (qa < 1e-12 || disc < 0) continue;
+    const double t = (-qb - std::sqrt(disc)) / (2.0 * qa);
+    if (t <= 0) continue;
+    const Eigen::Vector3d hit = w + t * u;  // from the axis point
+    const double s = hit.dot(d);
+    if (s <= lo || s >= hi) continue;
+    // Near the silhouette the hit range is hypersensitive to the fitted radius and axis (a
+    // grazing ray past the real pipe sees what is behind it): only rays within 60 degrees of
+    // the surface normal count.
+    const Eigen::Vector3d normal = (hit - s * d) / radius_m;
+    if (-u.dot(normal) < 0.5) continue;
+    ++rays;
+    if (range > t + 3.0 * mesh.sigmaAt(i)) ++beyond;
+  }
+  return rays >= p.min_gap_rays &&
+         static_cast<double>(beyond) <= p.max_see_through_fraction * static_cast<double>(rays);
+}
+
+}  // namespace
+
+void validate(const CylinderAssociationParams& p) {
+  ARTISAN_THROW_UNLESS(p.max_axis_angle_rad > 0 && p.max_axis_angle_rad <= std::numbers::pi / 2,
+                       "max_axis_angle_rad must be in (0, pi/2], got ", p.max_axis_angle_rad);
+  ARTISAN_THROW_UNLESS(p.max_axis_distance_m > 0, "max_axis_distance_m must be > 0, got ",
+                       p.max_axis_distance_m);
+  ARTISAN_THROW_UNLESS(p.max_radius_difference_m > 0, "max_radius_difference_m must be > 0, got ",
+                       p.max_radius_difference_m);
+  ARTISAN_THROW_UNLESS(p.max_extent_gap_m >= 0, "max_extent_gap_m must be >= 0, got ",
+                       p.max_extent_gap_m);
+  ARTISAN_THROW_UNLESS(p.max_occluded_gap_m >= 0, "max_occluded_gap_m must be >= 0, got ",
+                       p.max_occluded_gap_m);
+  ARTISAN_THROW_UNLESS(p.max_see_through_fraction >= 0 && p.max_see_through_fraction < 1,
+                       "max_see_through_fraction must be in [0, 1), got ",
+                       p.max_see_through_fraction);
+  ARTISAN_THROW_UNLESS(p.min_gap_rays >= 1, "min_gap_rays must be >= 1, got ", p.min_gap_rays);
+  ARTISAN_THROW_UNLESS(p.max_axis_distance_radius_fraction >= 0,
+                       "max_axis_distance_radius_fraction must be >= 0, got ",
+                       p.max_axis_distance_radius_fraction);
+}
+
+bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
+                  const CylinderAssociationParams& p) {
+  if (!coaxial(a, b, p)) return false;
+  const auto [lo, hi] = axialGap(a, b);
+  return hi - lo <= p.max_extent_gap_m;
 }
 
 std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
                                                     std::vector<int>& quadric_labels,
                                                     const CylinderAssociationParams& params,
-                                                    std::vector<std::size_t>* new_index) {
+                                                    std::vector<std::size_t>* new_index,
+                                                    const GridMesh* mesh) {
   validate(params);
   std::vector<int> cyl;  // indices of the cylinders in primitives
   for (std::size_t j = 0; j < primitives.size(); ++j) {
@@ -74,8 +133,13 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
   detail::UnionFind uf(n);
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
-      if (sameCylinder(std::get<CylinderPrimitive>(primitives[cyl[a]].shape),
-                       std::get<CylinderPrimitive>(primitives[cyl[b]].shape), params)) {
+      const auto& ca = std::get<CylinderPrimitive>(primitives[cyl[a]].shape);
+      const auto& cb = std::get<CylinderPrimitive>(primitives[cyl[b]].shape);
+      if (!coaxial(ca, cb, params)) continue;
+      const auto [lo, hi] = axialGap(ca, cb);
+      if (hi - lo <= params.max_extent_gap_m ||
+          (mesh != nullptr && hi - lo <= params.max_occluded_gap_m &&
+           gapHidden(ca, 0.5 * (ca.radius_m + cb.radius_m), lo, hi, *mesh, params))) {
         uf.join(a, b);
       }
     }

@@ -174,8 +174,8 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.primitives = std::move(extraction.primitives);
   findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);
   if (params.merge_split_cylinders) {
-    out.split_cylinder_merges =
-        mergeSplitCylinders(out.primitives, quadric.labels, params.split_cylinders);
+    out.split_cylinder_merges = mergeSplitCylinders(out.primitives, quadric.labels,
+                                                    params.split_cylinders, nullptr, &out.mesh);
   }
   if (params.support.enabled) {
     out.support_refinements =
@@ -186,8 +186,8 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
       std::vector<std::string> ids_before;
       for (const Primitive& p : out.primitives) ids_before.push_back(p.id);
       std::vector<std::size_t> new_index;
-      auto merges =
-          mergeSplitCylinders(out.primitives, quadric.labels, params.split_cylinders, &new_index);
+      auto merges = mergeSplitCylinders(out.primitives, quadric.labels, params.split_cylinders,
+                                        &new_index, &out.mesh);
       if (!merges.empty()) {
         remapSupport(out.support_refinements, new_index, out.primitives);
         std::unordered_map<std::string, std::string> id_after;

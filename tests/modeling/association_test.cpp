@@ -71,6 +71,16 @@ TEST(SplitCylinders, BadParamsThrowWithTheValue) {
               std::string::npos)
         << e.what();
   }
+  CylinderAssociationParams q;
+  q.max_see_through_fraction = 1.5;
+  try {
+    mergeSplitCylinders(prims, labels, q);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_see_through_fraction must be in [0, 1), got 1.5"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // A vertical tank (r 40 cm) with a pipe (r 5 cm) across its front, 6 m away, 2 cm noise, 16
@@ -110,6 +120,68 @@ TEST(SplitCylinders, TankBehindAPipeIsOneCylinder) {
   EXPECT_LT(one[0]->extent_max_m - one[0]->extent_min_m, 2.4 + 0.1);
   EXPECT_GT(one[0]->extent_max_m - one[0]->extent_min_m, 1.5);
   EXPECT_NEAR(one[0]->radius_m, tank_r, 0.01);
+}
+
+// One 10 cm pipe along y, 5 m in front of the sensor, seen in two pieces 1 m apart (beyond the
+// fixed 0.3 m gap). Behind a post standing in the gap, the view hides it: one pipe. With the
+// gap open onto a wall 3 m behind the pipe, the rays through it see the wall: two pipes.
+TEST(SplitCylinders, PiecesFartherApartJoinOnlyWhereTheViewHidesTheGap) {
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
+  const double r = 0.1;
+  const auto pieces = [&] {
+    return std::vector<Primitive>{
+        cylinder("cyl-1", 0, Eigen::Vector3d(5, -1.0, 0), y, r, -0.5, 0.5, 300),
+        cylinder("cyl-2", 1, Eigen::Vector3d(5.005, 1.0, 0), y, 0.102, -0.5, 0.5, 280),
+    };
+  };
+  const auto view = [&](bool post_in_gap) {
+    GridMesh mesh;
+    mesh.width = 121;
+    mesh.height = 21;
+    mesh.sigma_m = mesh.vertex_sigma_m = 0.01;
+    for (int row = 0; row < mesh.height; ++row) {
+      for (int col = 0; col < mesh.width; ++col) {
+        const double az = (col - 60) * 0.005, el = (row - 10) * 0.004;
+        const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                std::sin(el));
+        // The pipe's near surface where the ray meets it (axis x = 5, z = 0, along y).
+        const double a = u.x() * u.x() + u.z() * u.z(), b = -2 * 5 * u.x(), c = 25 - r * r;
+        const double disc = b * b - 4 * a * c;
+        double t = 8.0 / u.x();  // the wall
+        if (post_in_gap && std::abs(4.0 / u.x() * u.y()) < 0.45) t = 4.0 / u.x();
+        if (disc >= 0) {
+          const double t_pipe = (-b - std::sqrt(disc)) / (2 * a);
+          const double y_hit = t_pipe * u.y();
+          const bool on_piece = std::abs(y_hit) >= 0.5 && std::abs(y_hit) <= 1.5;
+          if (on_piece && t_pipe < t) t = t_pipe;
+          if (post_in_gap && t_pipe < t) t = t_pipe;  // the pipe runs on behind the post
+        }
+        mesh.p_FP.push_back(t * u);
+      }
+    }
+    return mesh;
+  };
+  std::vector<int> labels = {0, 1};
+  {
+    auto prims = pieces();
+    EXPECT_TRUE(mergeSplitCylinders(prims, labels, {}).empty()) << "without a view: 1 m > 0.3 m";
+  }
+  {
+    auto prims = pieces();
+    const GridMesh hidden = view(true);
+    const auto merges = mergeSplitCylinders(prims, labels, {}, nullptr, &hidden);
+    ASSERT_EQ(merges.size(), 1u) << "the post hides the gap";
+    ASSERT_EQ(prims.size(), 1u);
+    const auto& c = std::get<CylinderPrimitive>(prims[0].shape);
+    EXPECT_NEAR(c.extent_max_m - c.extent_min_m, 3.0, 0.02);
+  }
+  {
+    auto prims = pieces();
+    const GridMesh open = view(false);
+    EXPECT_TRUE(mergeSplitCylinders(prims, labels, {}, nullptr, &open).empty())
+        << "the wall seen through the gap";
+    EXPECT_EQ(prims.size(), 2u);
+  }
 }
 
 }  // namespace

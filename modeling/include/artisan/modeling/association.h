@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "artisan/modeling/mesh.h"
 #include "artisan/modeling/primitive.h"
 
 namespace artisan::modeling {
@@ -28,6 +29,17 @@ struct CylinderAssociationParams {
   /// The axial segments overlap or are at most this far apart, metres (>= 0). Default 0.3 m:
   /// the width of what commonly stands in front (a support, a pipe, a valve body).
   double max_extent_gap_m = 0.3;
+  /// One view's pieces farther apart than that, up to this (metres, >= 0; 0 turns the test
+  /// off), are still one object when the view shows the gap hidden, not empty: of the pixels
+  /// whose rays meet the joined cylinder within the gap, at least min_gap_rays exist and at
+  /// most max_see_through_fraction measure a range beyond it by more than 3 sigma (a pipe
+  /// there would have stopped the ray). Pixels nearer than the cylinder (whatever stands in
+  /// front) and on it are consistent with it. Only mergeSplitCylinders with a mesh applies it;
+  /// multi-view fusion keeps the fixed gap. Measured on testbed seed 3 at the paper's noise:
+  /// pipe C came out as two cylinders 1.34 m apart, the gap hidden behind pipe B and region F.
+  double max_occluded_gap_m = 3.0;
+  double max_see_through_fraction = 0.05;  ///< [0, 1)
+  std::size_t min_gap_rays = 10;           ///< >= 1
 };
 
 /// Throws artisan::Error when a parameter is out of range, naming it and its value.
@@ -54,9 +66,12 @@ struct SplitCylinderMerge {
 /// refinement) replaces them. When `new_index` is given it receives, per primitive before the
 /// merge, its index after it (an absorbed piece: the index of the cylinder it joined). Throws
 /// artisan::Error on invalid params.
+/// With `mesh` (the view the primitives were extracted from), coaxial pieces whose gap is
+/// wider than max_extent_gap_m are joined when that gap is hidden (max_occluded_gap_m).
 std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
                                                     std::vector<int>& quadric_labels,
                                                     const CylinderAssociationParams& params = {},
-                                                    std::vector<std::size_t>* new_index = nullptr);
+                                                    std::vector<std::size_t>* new_index = nullptr,
+                                                    const GridMesh* mesh = nullptr);
 
 }  // namespace artisan::modeling
