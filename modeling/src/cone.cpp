@@ -26,6 +26,10 @@ struct ConeFunctor : detail::LmFunctor {
   const std::vector<Eigen::Vector3d>* points = nullptr;
   const std::vector<double>* sqrt_w = nullptr;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  /// Several views (fitConeAlongRays): each point's own sensor origin and 1 / sigma, which
+  /// whitens its residual; null: `origin` for all, unwhitened.
+  const std::vector<Eigen::Vector3d>* origins = nullptr;
+  const std::vector<double>* inv_sigma = nullptr;
   Eigen::Vector3d a0, e1, e2, c0;
   bool fix_slope = false;
 
@@ -46,27 +50,39 @@ struct ConeFunctor : detail::LmFunctor {
   [[nodiscard]] int inputs() const { return fix_slope ? 5 : 6; }
   [[nodiscard]] int values() const { return static_cast<int>(points->size()); }
 
-  /// Unweighted along-ray residual of p, metres.
-  [[nodiscard]] double residual(const Eigen::Vector3d& axis_F, const Eigen::Vector3d& point_F,
-                                double radius_m, double k, const Eigen::Vector3d& p) const {
-    const Eigen::Vector3d ray = p - origin;
+  /// Unweighted along-ray residual of p seen from `from`, metres.
+  [[nodiscard]] static double residualFrom(const Eigen::Vector3d& from,
+                                           const Eigen::Vector3d& axis_F,
+                                           const Eigen::Vector3d& point_F, double radius_m,
+                                           double k, const Eigen::Vector3d& p) {
+    const Eigen::Vector3d ray = p - from;
     const double rho = ray.norm();
-    const double hit = coneHitRange(origin, ray / rho, point_F, axis_F, radius_m, k);
+    const double hit = coneHitRange(from, ray / rho, point_F, axis_F, radius_m, k);
     if (std::isfinite(hit)) return rho - hit;
     // A ray along the cone's surface lines: the orthogonal (radial) distance instead.
     const Eigen::Vector3d d = p - point_F;
     const double t = d.dot(axis_F);
     return (d - t * axis_F).norm() - (radius_m + k * t);
   }
-  [[nodiscard]] double residual(const Eigen::VectorXd& x, const Eigen::Vector3d& p) const {
-    return residual(axis(x), point(x), x(4), slope(x), p);
+  /// Unweighted along-ray residual of p from the one sensor origin, metres.
+  [[nodiscard]] double residual(const Eigen::Vector3d& axis_F, const Eigen::Vector3d& point_F,
+                                double radius_m, double k, const Eigen::Vector3d& p) const {
+    return residualFrom(origin, axis_F, point_F, radius_m, k, p);
+  }
+  /// The residual of point i the fit minimises: from its own origin and whitened with several
+  /// views, else residual().
+  [[nodiscard]] double residualAt(const Eigen::Vector3d& axis_F, const Eigen::Vector3d& point_F,
+                                  double radius_m, double k, std::size_t i) const {
+    if (origins == nullptr) return residual(axis_F, point_F, radius_m, k, (*points)[i]);
+    return (*inv_sigma)[i] *
+           residualFrom((*origins)[i], axis_F, point_F, radius_m, k, (*points)[i]);
   }
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& f) const {
     const Eigen::Vector3d ax = axis(x);
     const Eigen::Vector3d pt = point(x);
     const double k = slope(x);
     for (std::size_t i = 0; i < points->size(); ++i) {
-      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residual(ax, pt, x(4), k, (*points)[i]);
+      f(static_cast<Eigen::Index>(i)) = (*sqrt_w)[i] * residualAt(ax, pt, x(4), k, i);
     }
     return 0;
   }
@@ -105,8 +121,7 @@ bool refineCone(ConeFunctor& functor, std::vector<double>& sqrt_w, ConeModel& m,
     m.point += shift * m.axis;
     m.radius_m = x(4) + m.slope * shift;
     for (std::size_t i = 0; i < functor.points->size(); ++i) {
-      const double a =
-          std::abs(functor.residual(m.axis, m.point, m.radius_m, m.slope, (*functor.points)[i]));
+      const double a = std::abs(functor.residualAt(m.axis, m.point, m.radius_m, m.slope, i));
       sqrt_w[i] = a <= huber_m ? 1.0 : std::sqrt(huber_m / a);
     }
   }
@@ -153,6 +168,122 @@ double lackOfFit(const std::vector<Eigen::Vector3d>& r, int col, int bins, doubl
     ++used;
   }
   return used > 0 ? chi2 / used : 0.0;
+}
+
+/// The fitted cone `cone` on all of functor.points: RMS (metres, and whitened into
+/// `whitened_rms`), Huber weights at `huber` (the functor's residual units), covariance, extent,
+/// end radii, arc and per-point residuals, then the geometric tests (apex, radius bounds, arc,
+/// length) as the result's reason. `fitted` false (with a reason) when the covariance is
+/// singular or the residuals are not finite. The callers add the concavity and RMS tests and
+/// set `ok`.
+ConeFitResult finishConeFit(ConeFunctor& functor, std::vector<double>& sqrt_w,
+                            const ConeModel& cone, double huber, const ConeParams& params,
+                            double& whitened_rms) {
+  const std::vector<Eigen::Vector3d>& points = *functor.points;
+  const std::size_t n = points.size();
+  ConeFitResult out;
+  sqrt_w.assign(n, 1.0);
+  functor.sqrt_w = &sqrt_w;
+  double sum_sq = 0.0;
+  double wsum = 0.0;
+  double sum_sq_white = 0.0;
+  std::vector<double> residual_m(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double res = functor.residualAt(cone.axis, cone.point, cone.radius_m, cone.slope, i);
+    residual_m[i] = functor.inv_sigma != nullptr ? res / (*functor.inv_sigma)[i] : res;
+    sum_sq += residual_m[i] * residual_m[i];
+    sum_sq_white += res * res;
+    const double a = std::abs(res);
+    sqrt_w[i] = a <= huber ? 1.0 : std::sqrt(huber / a);
+    wsum += sqrt_w[i] * sqrt_w[i];
+  }
+  out.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
+  whitened_rms = std::sqrt(sum_sq_white / static_cast<double>(n));
+  if (!std::isfinite(out.rms_m)) return failFit("refinement produced non-finite residuals");
+  double t0 = std::numeric_limits<double>::infinity();
+  double t1 = -t0;
+  for (const auto& p : points) {
+    const double t = (p - cone.point).dot(cone.axis);
+    t0 = std::min(t0, t);
+    t1 = std::max(t1, t);
+  }
+  const double t_mid = 0.5 * (t0 + t1);
+  const double length_m = t1 - t0;
+  {
+    functor.rebase(cone.axis, cone.point);
+    Eigen::VectorXd x(6);
+    x << 0, 0, 0, 0, cone.radius_m, cone.slope;
+    Eigen::VectorXd f(static_cast<Eigen::Index>(n));
+    functor(x, f);
+    const auto fc = detail::fitCovariance<6>(functor, x, f, wsum);
+    if (!fc) return failFit("degenerate geometry: singular information matrix");
+    const Eigen::Matrix<double, 6, 6>& cov = fc->covariance;
+    out.sigma_axis_rad = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
+    out.sigma_position_m = std::sqrt(std::max(0.0, cov(2, 2) + cov(3, 3)));
+    // The radius at the middle of the extent: r + k t_mid.
+    out.sigma_radius_m =
+        std::sqrt(std::max(0.0, cov(4, 4) + 2.0 * t_mid * cov(4, 5) + t_mid * t_mid * cov(5, 5)));
+    out.sigma_radius_change_m = std::sqrt(std::max(0.0, cov(5, 5))) * length_m;
+  }
+  out.fitted = true;
+  out.cone.axis_direction_F = cone.axis;
+  out.cone.axis_point_F = cone.point + t_mid * cone.axis;
+  out.cone.extent_min_m = -0.5 * length_m;
+  out.cone.extent_max_m = 0.5 * length_m;
+  out.cone.radius_min_end_m = cone.radius_m + cone.slope * t0;
+  out.cone.radius_max_end_m = cone.radius_m + cone.slope * t1;
+  out.half_angle_rad = std::atan(std::abs(cone.slope));
+  {
+    const Eigen::Vector3d e1 = anyPerpendicular(cone.axis);
+    const Eigen::Vector3d e2 = cone.axis.cross(e1);
+    std::vector<double> angles;
+    angles.reserve(n);
+    for (const auto& p : points) {
+      const Eigen::Vector3d d = p - cone.point;
+      angles.push_back(std::atan2(d.dot(e2), d.dot(e1)));
+    }
+    const std::vector<double> point_angles = angles;
+    std::sort(angles.begin(), angles.end());
+    double max_gap = angles.front() + 2 * std::numbers::pi - angles.back();
+    for (std::size_t i = 1; i < angles.size(); ++i) {
+      max_gap = std::max(max_gap, angles[i] - angles[i - 1]);
+    }
+    out.arc_rad = 2 * std::numbers::pi - max_gap;
+    out.residual_t_angle.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      out.residual_t_angle.emplace_back(
+          residual_m[i], (points[i] - cone.point).dot(cone.axis) - t_mid, point_angles[i]);
+    }
+  }
+
+  const double r_small = std::min(out.cone.radius_min_end_m, out.cone.radius_max_end_m);
+  const double r_large = std::max(out.cone.radius_min_end_m, out.cone.radius_max_end_m);
+  const double r_mean = 0.5 * (r_small + r_large);
+  if (r_small < 0) {
+    out.reason = "the cone's apex lies within the points' extent (radius " + format(r_small) +
+                 " m at one end)";
+    return out;
+  }
+  if (r_large < params.min_radius_m) {
+    out.reason =
+        "radius too small: " + format(r_large) + " m < " + format(params.min_radius_m) + " m";
+    return out;
+  }
+  if (r_large > params.max_radius_m) {
+    out.reason = "radius absurd: " + format(r_large) + " m > " + format(params.max_radius_m) + " m";
+    return out;
+  }
+  if (out.arc_rad < params.min_arc_rad) {
+    out.reason =
+        "arc too short: " + format(out.arc_rad) + " rad < " + format(params.min_arc_rad) + " rad";
+    return out;
+  }
+  if (length_m < params.min_length_over_radius * r_mean) {
+    out.reason = "too short along the axis: " + format(length_m) + " m for mean radius " +
+                 format(r_mean) + " m";
+    return out;
+  }
+  return out;
 }
 
 }  // namespace
@@ -274,106 +405,10 @@ ConeFitResult fitCone(const std::vector<Eigen::Vector3d>& points, const Eigen::V
 
   // Final RMS, weights and covariance on all points.
   functor.points = &points;
-  ConeFitResult out;
+  double whitened_rms = 0.0;
+  ConeFitResult out = finishConeFit(functor, sqrt_w, cone, huber_m, params, whitened_rms);
   out.cylinder_rms_m = rmsOf(functor, cyl, points);
-  sqrt_w.assign(n, 1.0);
-  double sum_sq = 0.0;
-  double wsum = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double res =
-        functor.residual(cone.axis, cone.point, cone.radius_m, cone.slope, points[i]);
-    sum_sq += res * res;
-    const double a = std::abs(res);
-    sqrt_w[i] = a <= huber_m ? 1.0 : std::sqrt(huber_m / a);
-    wsum += sqrt_w[i] * sqrt_w[i];
-  }
-  out.rms_m = std::sqrt(sum_sq / static_cast<double>(n));
-  if (!std::isfinite(out.rms_m)) return failFit("refinement produced non-finite residuals");
-  double t0 = std::numeric_limits<double>::infinity();
-  double t1 = -t0;
-  for (const auto& p : points) {
-    const double t = (p - cone.point).dot(cone.axis);
-    t0 = std::min(t0, t);
-    t1 = std::max(t1, t);
-  }
-  const double t_mid = 0.5 * (t0 + t1);
-  const double length_m = t1 - t0;
-  {
-    functor.rebase(cone.axis, cone.point);
-    Eigen::VectorXd x(6);
-    x << 0, 0, 0, 0, cone.radius_m, cone.slope;
-    Eigen::VectorXd f(static_cast<Eigen::Index>(n));
-    functor(x, f);
-    const auto fc = detail::fitCovariance<6>(functor, x, f, wsum);
-    if (!fc) return failFit("degenerate geometry: singular information matrix");
-    const Eigen::Matrix<double, 6, 6>& cov = fc->covariance;
-    out.sigma_axis_rad = std::sqrt(std::max(0.0, cov(0, 0) + cov(1, 1)));
-    out.sigma_position_m = std::sqrt(std::max(0.0, cov(2, 2) + cov(3, 3)));
-    // The radius at the middle of the extent: r + k t_mid.
-    out.sigma_radius_m =
-        std::sqrt(std::max(0.0, cov(4, 4) + 2.0 * t_mid * cov(4, 5) + t_mid * t_mid * cov(5, 5)));
-    out.sigma_radius_change_m = std::sqrt(std::max(0.0, cov(5, 5))) * length_m;
-  }
-  out.fitted = true;
-  out.cone.axis_direction_F = cone.axis;
-  out.cone.axis_point_F = cone.point + t_mid * cone.axis;
-  out.cone.extent_min_m = -0.5 * length_m;
-  out.cone.extent_max_m = 0.5 * length_m;
-  out.cone.radius_min_end_m = cone.radius_m + cone.slope * t0;
-  out.cone.radius_max_end_m = cone.radius_m + cone.slope * t1;
-  out.half_angle_rad = std::atan(std::abs(cone.slope));
-  {
-    const Eigen::Vector3d e1 = anyPerpendicular(cone.axis);
-    const Eigen::Vector3d e2 = cone.axis.cross(e1);
-    std::vector<double> angles;
-    angles.reserve(n);
-    for (const auto& p : points) {
-      const Eigen::Vector3d d = p - cone.point;
-      angles.push_back(std::atan2(d.dot(e2), d.dot(e1)));
-    }
-    const std::vector<double> point_angles = angles;
-    std::sort(angles.begin(), angles.end());
-    double max_gap = angles.front() + 2 * std::numbers::pi - angles.back();
-    for (std::size_t i = 1; i < angles.size(); ++i) {
-      max_gap = std::max(max_gap, angles[i] - angles[i - 1]);
-    }
-    out.arc_rad = 2 * std::numbers::pi - max_gap;
-    out.residual_t_angle.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double res =
-          functor.residual(cone.axis, cone.point, cone.radius_m, cone.slope, points[i]);
-      out.residual_t_angle.emplace_back(res, (points[i] - cone.point).dot(cone.axis) - t_mid,
-                                        point_angles[i]);
-    }
-  }
-
-  const double r_small = std::min(out.cone.radius_min_end_m, out.cone.radius_max_end_m);
-  const double r_large = std::max(out.cone.radius_min_end_m, out.cone.radius_max_end_m);
-  const double r_mean = 0.5 * (r_small + r_large);
-  if (r_small < 0) {
-    out.reason = "the cone's apex lies within the points' extent (radius " + format(r_small) +
-                 " m at one end)";
-    return out;
-  }
-  if (r_large < params.min_radius_m) {
-    out.reason =
-        "radius too small: " + format(r_large) + " m < " + format(params.min_radius_m) + " m";
-    return out;
-  }
-  if (r_large > params.max_radius_m) {
-    out.reason = "radius absurd: " + format(r_large) + " m > " + format(params.max_radius_m) + " m";
-    return out;
-  }
-  if (out.arc_rad < params.min_arc_rad) {
-    out.reason =
-        "arc too short: " + format(out.arc_rad) + " rad < " + format(params.min_arc_rad) + " rad";
-    return out;
-  }
-  if (length_m < params.min_length_over_radius * r_mean) {
-    out.reason = "too short along the axis: " + format(length_m) + " m for mean radius " +
-                 format(r_mean) + " m";
-    return out;
-  }
+  if (!out.fitted || !out.reason.empty()) return out;
   // The points must lie on the sensor's side of the axis (the inside of a funnel is no cone
   // of this kind: its rays would meet the far wall).
   const double axis_range = (cone.point - p_FS).norm();
@@ -387,6 +422,84 @@ ConeFitResult fitCone(const std::vector<Eigen::Vector3d>& points, const Eigen::V
   if (out.rms_m > params.max_rms_sigma * sigma_m) {
     out.reason = "cone does not explain the points: rms " + format(out.rms_m) + " m > " +
                  format(params.max_rms_sigma) + " sigma (" + format(sigma_m) + " m)";
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+ConeFitResult fitConeAlongRays(const std::vector<RayPoint>& ray_points,
+                               const ConePrimitive& initial, const ConeParams& params) {
+  ARTISAN_THROW_UNLESS(params.min_points >= 7 && params.huber_sigma > 0 &&
+                           params.max_rms_sigma > 0 && params.max_iterations >= 1,
+                       "fitConeAlongRays: need min_points >= 7, huber_sigma and max_rms_sigma > 0 "
+                       "and max_iterations >= 1; got ",
+                       params.min_points, ", ", params.huber_sigma, ", ", params.max_rms_sigma,
+                       ", ", params.max_iterations);
+  const std::size_t n = ray_points.size();
+  if (n < params.min_points) {
+    return failFit("too few points: " + std::to_string(n) + " < " +
+                   std::to_string(params.min_points));
+  }
+  std::vector<Eigen::Vector3d> points(n), origins(n);
+  std::vector<double> inv_sigma(n);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const RayPoint& q = ray_points[i];
+    ARTISAN_THROW_UNLESS(q.sigma_m > 0 && std::isfinite(q.sigma_m),
+                         "fitConeAlongRays: sigma_m must be > 0, got ", q.sigma_m, " at point ", i);
+    if (!q.p_FP.allFinite() || !q.p_FS.allFinite() || !((q.p_FP - q.p_FS).norm() > 0)) {
+      return failFit("non-finite point or sensor origin");
+    }
+    points[i] = q.p_FP;
+    origins[i] = q.p_FS;
+    inv_sigma[i] = 1.0 / q.sigma_m;
+    centroid += q.p_FP;
+  }
+  centroid /= static_cast<double>(n);
+  const double length = initial.extent_max_m - initial.extent_min_m;
+  if (!initial.axis_point_F.allFinite() || !initial.axis_direction_F.allFinite() ||
+      !(initial.axis_direction_F.norm() > 0) || !(length > 0) ||
+      !std::isfinite(initial.radius_min_end_m) || !std::isfinite(initial.radius_max_end_m)) {
+    return failFit("invalid initial cone");
+  }
+  // The start on the centroid's axial plane, with the initial cone's radius there.
+  ConeModel cone;
+  cone.axis = initial.axis_direction_F.normalized();
+  const double t_c = (centroid - initial.axis_point_F).dot(cone.axis);
+  cone.point = initial.axis_point_F + t_c * cone.axis;
+  cone.slope = (initial.radius_max_end_m - initial.radius_min_end_m) / length;
+  cone.radius_m = initial.radius_min_end_m + cone.slope * (t_c - initial.extent_min_m);
+  if (!(cone.radius_m > 0)) return failFit("invalid initial cone");
+
+  ConeFunctor functor;
+  functor.points = &points;
+  functor.origins = &origins;
+  functor.inv_sigma = &inv_sigma;
+  std::vector<double> sqrt_w(n, 1.0);
+  functor.sqrt_w = &sqrt_w;
+  // Residuals are whitened: the Huber threshold is in sigmas.
+  if (!refineCone(functor, sqrt_w, cone, centroid, params.huber_sigma, params.max_iterations)) {
+    return failFit("refinement diverged");
+  }
+  double whitened_rms = 0.0;
+  ConeFitResult out =
+      finishConeFit(functor, sqrt_w, cone, params.huber_sigma, params, whitened_rms);
+  if (!out.fitted || !out.reason.empty()) return out;
+  // Every sensor must see the outside: the points on their sensors' side of the axis.
+  double behind = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = points[i] - cone.point;
+    const Eigen::Vector3d on_axis = cone.point + d.dot(cone.axis) * cone.axis;
+    behind += (points[i] - origins[i]).norm() - (on_axis - origins[i]).norm();
+  }
+  if (behind > 0) {
+    out.reason = "points lie behind the cone's axis (concave)";
+    return out;
+  }
+  if (whitened_rms > params.max_rms_sigma) {
+    out.reason = "cone does not explain the points: whitened rms " + format(whitened_rms) + " > " +
+                 format(params.max_rms_sigma);
     return out;
   }
   out.ok = true;

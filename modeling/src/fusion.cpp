@@ -394,13 +394,27 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
     } else if (const auto* cone = std::get_if<ConePrimitive>(&fused.primitive.shape)) {
       fused.primitive.id = "cone-" + std::to_string(next_cone++);
       if (merged) {
-        // The best-supported member, its extent grown over the others' (not refit).
+        // One reducer seen from several poses: the best-supported member, its extent grown
+        // over the others', refit on all their points along each point's own ray.
         ConePrimitive c = *cone;
         for (int i : g) {
           if (i != best) c = coverCone(c, std::get<ConePrimitive>(refs[i].primitive->shape));
         }
         fused.primitive.shape = c;
         fused.primitive.point_count = fused.points.size();
+        const ConeFitResult fit = fitConeAlongRays(fused.points, c, params.cones);
+        if (fit.ok) {
+          fused.primitive.shape = fit.cone;
+          fused.primitive.fit_rms_m = fit.rms_m;
+          fused.primitive.sigma_radius_m = fit.sigma_radius_m;
+          fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
+          fused.primitive.sigma_position_m = fit.sigma_position_m;
+        } else {
+          out.notes.push_back(fused.primitive.id + ": reducer refit on " +
+                              std::to_string(g.size()) + " views failed (" + fit.reason +
+                              "); kept the best-supported member, its extent grown over the "
+                              "others'");
+        }
       }
     } else {
       fused.primitive.id = "quad-" + std::to_string(next_quad++);

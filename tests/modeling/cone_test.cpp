@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -370,6 +371,132 @@ TEST(FitCone, BadInputIsAResultOrAClearError) {
     for (int j = 0; j < 30; ++j) plane.emplace_back(5.0, -0.3 + 0.02 * i, -0.3 + 0.02 * j);
   }
   EXPECT_FALSE(classifyCone(plane, Eigen::Vector3d::Zero(), 0.005, 0.005, start, {}).ok);
+}
+
+/// Pixels of a second scanner at `origin` (frustumPoints' grid about the frustum's centre) as
+/// ray points with their own origin and sigma.
+std::vector<RayPoint> viewPoints(const Frustum& f, const Eigen::Vector3d& origin, double sigma_m,
+                                 std::mt19937& rng) {
+  Frustum shifted = f;
+  shifted.base -= origin;
+  std::vector<RayPoint> out;
+  for (const Eigen::Vector3d& p : frustumPoints(shifted, sigma_m, rng)) {
+    out.push_back({p + origin, origin, std::max(sigma_m, 1e-3)});
+  }
+  return out;
+}
+
+/// A second pose as far from the frustum's centre as the first (the origin), 90 degrees about
+/// its axis: the two views see different sides.
+Eigen::Vector3d secondPose(const Frustum& f) {
+  const Eigen::Vector3d c = f.base + 0.5 * f.length * f.axis;
+  return c + Eigen::AngleAxisd(0.5 * std::numbers::pi, f.axis) * (-c);
+}
+
+TEST(FitConeAlongRays, TwoViewsNoiseFreeRecoverTheReducerExactly) {
+  std::mt19937 rng(62);
+  const Frustum f = randomFrustum(rng, 0.15, 0.08, 0.4);
+  std::vector<RayPoint> pts = viewPoints(f, Eigen::Vector3d::Zero(), 0.0, rng);
+  const std::size_t first = pts.size();
+  const std::vector<RayPoint> second = viewPoints(f, secondPose(f), 0.0, rng);
+  pts.insert(pts.end(), second.begin(), second.end());
+  ASSERT_GT(first, 80u);
+  ASSERT_GT(pts.size() - first, 80u);
+  ConePrimitive start;  // a view's cone, a little off
+  start.axis_direction_F = (f.axis + Eigen::Vector3d(0.02, -0.01, 0.01)).normalized();
+  start.axis_point_F = f.base + 0.5 * f.length * f.axis + Eigen::Vector3d(0.01, 0.0, -0.01);
+  start.extent_min_m = -0.2;
+  start.extent_max_m = 0.2;
+  start.radius_min_end_m = 0.14;
+  start.radius_max_end_m = 0.09;
+  ConeParams params;
+  params.max_rms_sigma = 1e6;  // sigma is only the whitening and Huber scale here
+  const ConeFitResult fit = fitConeAlongRays(pts, start, params);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  // kExactTol: noise-free exact ray casting; the LM stops at its own tolerance.
+  constexpr double kExactTol = 1e-5;
+  EXPECT_LT(fit.rms_m, kExactTol);
+  const ConePrimitive& c = fit.cone;
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(c.axis_direction_F.dot(f.axis)))), kExactTol);
+  EXPECT_NEAR(c.radius_min_end_m, f.radiusAt(c.axis_point_F + c.extent_min_m * c.axis_direction_F),
+              kExactTol);
+  EXPECT_NEAR(c.radius_max_end_m, f.radiusAt(c.axis_point_F + c.extent_max_m * c.axis_direction_F),
+              kExactTol);
+  // Both sides seen: the arc is wider than one view's (about 180 degrees) by the 90 degrees
+  // between the poses, less what each view's silhouette loses.
+  EXPECT_GT(fit.arc_rad, std::numbers::pi + 0.25 * std::numbers::pi);
+}
+
+// Random reducers at the paper's noise after 16-frame averaging, seen from two poses 90 deg
+// apart: the fit on both views' points, each along its own ray, is at least as accurate as
+// fitCone on the first view alone, and no less unbiased.
+TEST(FitConeAlongRays, TwoViewsBeatOne) {
+  constexpr int kTrials = 40;
+  constexpr double kSigma = 0.015;
+  std::mt19937 rng(20261215);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  ExtractionParams ex;
+  int both = 0;
+  double one_abs = 0, two_abs = 0, two_sum = 0;
+  for (int k = 0; k < kTrials; ++k) {
+    const double r_small = 0.05 + 0.05 * uni(rng);
+    const double r_large = r_small + 0.03 + 0.05 * uni(rng);
+    const double length = 0.25 + 0.25 * uni(rng);
+    const Frustum f = randomFrustum(rng, r_large, r_small, length);
+    std::vector<RayPoint> pts = viewPoints(f, Eigen::Vector3d::Zero(), kSigma, rng);
+    std::vector<Eigen::Vector3d> first;
+    for (const RayPoint& p : pts) first.push_back(p.p_FP);
+    const std::vector<RayPoint> second = viewPoints(f, secondPose(f), kSigma, rng);
+    pts.insert(pts.end(), second.begin(), second.end());
+    const CylinderFitResult cyl = relaxedCylinder(first, Eigen::Vector3d::Zero(), kSigma, ex);
+    if (!cyl.ok) continue;
+    const ConeFitResult one =
+        fitCone(first, Eigen::Vector3d::Zero(), kSigma, cyl.cylinder, ex.cone);
+    if (!one.fitted) continue;
+    const ConeFitResult two = fitConeAlongRays(pts, one.cone, ex.cone);
+    if (!one.ok || !two.ok) continue;
+    ++both;
+    const auto meanRadiusError = [&](const ConePrimitive& c) {
+      return 0.5 * (c.radius_min_end_m + c.radius_max_end_m) - f.radiusAt(c.axis_point_F);
+    };
+    one_abs += std::abs(meanRadiusError(one.cone));
+    two_abs += std::abs(meanRadiusError(two.cone));
+    two_sum += meanRadiusError(two.cone);
+  }
+  std::printf(
+      "reducers, %d of %d fitted from both: mean |mean-radius error| one view %.2f mm, "
+      "two views %.2f mm; two views' mean signed error %+.2f mm\n",
+      both, kTrials, 1e3 * one_abs / both, 1e3 * two_abs / both, 1e3 * two_sum / both);
+  ASSERT_GE(both, kTrials * 3 / 4);
+  EXPECT_LT(two_abs, one_abs);
+  // kBiasTol: the 1 mm radius target.
+  constexpr double kBiasTol = 1e-3;
+  EXPECT_NEAR(two_sum / both, 0.0, kBiasTol);
+}
+
+TEST(FitConeAlongRays, BadInputIsAResultOrAClearError) {
+  ConePrimitive start;
+  start.axis_direction_F = Eigen::Vector3d::UnitZ();
+  start.axis_point_F = Eigen::Vector3d(5, 0, 0);
+  start.extent_min_m = -0.2;
+  start.extent_max_m = 0.2;
+  start.radius_min_end_m = 0.1;
+  start.radius_max_end_m = 0.05;
+  std::vector<RayPoint> few(5, RayPoint{Eigen::Vector3d(4.9, 0, 0), Eigen::Vector3d::Zero(), 0.01});
+  const ConeFitResult r = fitConeAlongRays(few, start, {});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("too few points: 5"), std::string::npos) << r.reason;
+  std::vector<RayPoint> bad(50,
+                            RayPoint{Eigen::Vector3d(4.9, 0, 0), Eigen::Vector3d::Zero(), 0.01});
+  bad[7].sigma_m = -0.5;
+  try {
+    fitConeAlongRays(bad, start, {});
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("sigma_m must be > 0, got -0.5 at point 7"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "artisan/modeling/primitive.h"
+#include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
 
@@ -110,6 +111,16 @@ struct ConeFitResult {
 /// Throws artisan::Error on invalid params or sigma_m <= 0.
 ConeFitResult fitCone(const std::vector<Eigen::Vector3d>& points_F, const Eigen::Vector3d& p_FS,
                       double sigma_m, const CylinderPrimitive& initial, const ConeParams& params);
+
+/// The same fit on points of several views (multi-view fusion), started from a cone (the
+/// best-supported view's): each point's residual along its own ray from its own sensor
+/// origin, whitened by its own sigma_m (the multi-origin ML fit, as fitCylinderAlongRays and
+/// fitTorusAlongRays). The RMS test is on the whitened residuals (<= max_rms_sigma), the
+/// concavity test per point against its own sensor; `rms_m` is the unwhitened along-ray RMS and
+/// `cylinder_rms_m` is not computed (0). The taper's significance is not tested again: the
+/// views found the cone. Throws artisan::Error on invalid params or a sigma_m <= 0.
+ConeFitResult fitConeAlongRays(const std::vector<RayPoint>& points, const ConePrimitive& initial,
+                               const ConeParams& params);
 
 /// The whole cone hypothesis for one curved region (extractPrimitives' hook): the fit from
 /// `cylinder` (an accepted cylinder, or the relaxed fit of a rejected one) and the taper tests

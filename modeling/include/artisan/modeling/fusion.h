@@ -24,8 +24,9 @@
 /// elbows (centres within the tube radius, bend planes parallel, radii agreeing), from the
 /// best-supported one with its arc grown over the others' (fitTorusAlongRays). Cones (their
 /// mean-radius cylinders one by sameCylinder, radii agreeing at each other's middle) are merged
-/// into their best-supported member with the extent grown over the others', not refit (the
-/// cone fit takes one sensor origin). Boxes and quadric patches are passed through. A failed refit
+/// into their best-supported member with the extent grown over the others' and refit on all
+/// their points along each point's own ray (fitConeAlongRays). Boxes and quadric patches are
+/// passed through. A failed refit
 /// keeps the best-supported member (noted in `notes`).
 ///
 /// All views must share the frame F (scan files of a site are all in the site's frame; the
@@ -39,6 +40,7 @@
 
 #include "artisan/common/organized_scan.h"
 #include "artisan/modeling/association.h"
+#include "artisan/modeling/cone.h"
 #include "artisan/modeling/primitive.h"
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/reconstruct.h"
@@ -89,6 +91,8 @@ struct FusionParams {
   double max_torus_normal_angle_rad = 15.0 * std::numbers::pi / 180.0;
   /// A merged elbow is refit (fitTorusAlongRays) with these params.
   TorusParams tori;
+  /// A merged reducer is refit (fitConeAlongRays) with these params.
+  ConeParams cones;
 };
 
 struct FusedPrimitive {
