@@ -2,10 +2,12 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <variant>
 
 #include "artisan/common/convex_hull.h"
@@ -52,6 +54,94 @@ bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionPar
   ba.min().array() -= p.plane_overlap_margin_m;
   ba.max().array() += p.plane_overlap_margin_m;
   return ba.intersects(bb);
+}
+
+/// For each axis of a, the index of b's axis parallel to it (either sign) within
+/// max_box_axis_angle_rad; nullopt unless all three pair up.
+std::optional<std::array<int, 3>> pairedAxes(const BoxPrimitive& a, const BoxPrimitive& b,
+                                             const FusionParams& p) {
+  std::array<int, 3> to{-1, -1, -1};
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j) {
+      const double c = std::abs(a.X_FB.linear().col(k).dot(b.X_FB.linear().col(j)));
+      if (c >= std::cos(p.max_box_axis_angle_rad)) to[k] = j;
+    }
+    if (to[k] < 0) return std::nullopt;
+  }
+  if (to[0] == to[1] || to[1] == to[2] || to[0] == to[2]) return std::nullopt;
+  return to;
+}
+
+bool sameBox(const BoxPrimitive& a, const BoxPrimitive& b, const FusionParams& p) {
+  const auto to = pairedAxes(a, b, p);
+  if (!to) return false;
+  const Eigen::Vector3d d = b.X_FB.translation() - a.X_FB.translation();
+  for (int k = 0; k < 3; ++k) {
+    const double size = std::max(a.size_m(k), b.size_m((*to)[k]));
+    if (std::abs(d.dot(a.X_FB.linear().col(k))) > p.box_centre_fraction * size) return false;
+  }
+  return true;
+}
+
+/// `box` with each face that has at least `min_points` of `points` on it (the face nearest a
+/// point in the box's frame, the point within the face's outline less a 10% band along its
+/// edges) moved to their median offset; an axis whose two faces both moved
+/// takes its size from them, one whose single face moved keeps its size. Returns the number of
+/// faces moved.
+int placeBoxFaces(BoxPrimitive& box, const std::vector<RayPoint>& points, std::size_t min_points) {
+  // The band along each edge of a face whose points are not used, as a fraction of the size.
+  constexpr double kEdgeBand = 0.1;
+  std::array<std::vector<double>, 6> on_face;  // 2k: -axis k, 2k+1: +axis k
+  const Eigen::Isometry3d X_BF = box.X_FB.inverse();
+  for (const RayPoint& rp : points) {
+    const Eigen::Vector3d q = X_BF * rp.p_FP;
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::abs(std::abs(q(k)) - 0.5 * box.size_m(k));
+      if (d < best_d) {
+        best_d = d;
+        best = k;
+      }
+    }
+    if (best < 0) continue;
+    // Only points well inside the face's outline: near an edge the nearest face is a guess
+    // (the adjacent face's points, mixed pixels at the crease).
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+      if (k != best && std::abs(q(k)) > (0.5 - kEdgeBand) * box.size_m(k)) inside = false;
+    }
+    if (inside) on_face[2 * best + (q(best) > 0 ? 1 : 0)].push_back(q(best));
+  }
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  int moved = 0;
+  Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const bool lo_seen = on_face[2 * k].size() >= min_points;
+    const bool hi_seen = on_face[2 * k + 1].size() >= min_points;
+    double lo = -0.5 * box.size_m(k), hi = 0.5 * box.size_m(k);
+    if (lo_seen && hi_seen) {
+      lo = median(on_face[2 * k]);
+      hi = median(on_face[2 * k + 1]);
+      if (!(hi > lo)) continue;  // inconsistent: keep the box's own
+      moved += 2;
+    } else if (lo_seen) {
+      lo = median(on_face[2 * k]);
+      hi = lo + box.size_m(k);
+      ++moved;
+    } else if (hi_seen) {
+      hi = median(on_face[2 * k + 1]);
+      lo = hi - box.size_m(k);
+      ++moved;
+    }
+    box.size_m(k) = hi - lo;
+    centre_B(k) = 0.5 * (lo + hi);
+  }
+  box.X_FB.translation() = box.X_FB * centre_B;
+  return moved;
 }
 
 /// Least-squares plane through `points`, normal on the side of `reference_normal`.
@@ -184,12 +274,23 @@ ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
   view.sigma_m = result.sigma_m > 0 ? result.sigma_m : 0.01;
   view.support.resize(result.primitives.size());
   // Region label -> primitive index.
+  // A box's support is its faces' regions (findBoxes replaced those planes by the box).
+  const auto regionsOf = [](const Primitive& p) {
+    std::vector<int> regions{p.region};
+    if (const auto* box = std::get_if<BoxPrimitive>(&p.shape)) {
+      regions.insert(regions.end(), box->face_regions.begin(), box->face_regions.end());
+    }
+    return regions;
+  };
   int max_label = -1;
-  for (const Primitive& p : result.primitives) max_label = std::max(max_label, p.region);
+  for (const Primitive& p : result.primitives) {
+    for (int r : regionsOf(p)) max_label = std::max(max_label, r);
+  }
   std::vector<int> of_label(static_cast<std::size_t>(max_label + 1), -1);
   for (std::size_t k = 0; k < result.primitives.size(); ++k) {
-    if (result.primitives[k].region >= 0)
-      of_label[result.primitives[k].region] = static_cast<int>(k);
+    for (int r : regionsOf(result.primitives[k])) {
+      if (r >= 0 && of_label[r] < 0) of_label[r] = static_cast<int>(k);
+    }
   }
   // Cylinders refit on a model-chosen support (support.h) keep that support.
   std::vector<bool> own_support(result.primitives.size(), false);
@@ -234,6 +335,14 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
   ARTISAN_THROW_UNLESS(params.spheres.merge_fraction >= 0 && params.spheres.merge_fraction < 1,
                        "spheres.merge_fraction must be in [0, 1), got ",
                        params.spheres.merge_fraction);
+  ARTISAN_THROW_UNLESS(params.max_box_axis_angle_rad > 0 &&
+                           params.max_box_axis_angle_rad <= M_PI / 4 &&
+                           params.box_centre_fraction > 0 && params.box_centre_fraction <= 1 &&
+                           params.min_box_face_points >= 1,
+                       "need 0 < max_box_axis_angle_rad <= pi/4, 0 < box_centre_fraction <= 1 and "
+                       "min_box_face_points >= 1, got ",
+                       params.max_box_axis_angle_rad, ", ", params.box_centre_fraction, ", ",
+                       params.min_box_face_points);
   ARTISAN_THROW_UNLESS(params.plane_overlap_margin_m >= 0,
                        "plane_overlap_margin_m must be >= 0, got ", params.plane_overlap_margin_m);
   std::vector<Ref> refs;
@@ -262,11 +371,14 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       const auto* kj = std::get_if<ConePrimitive>(&sj);
       const auto* ti = std::get_if<TorusSegmentPrimitive>(&si);
       const auto* tj = std::get_if<TorusSegmentPrimitive>(&sj);
+      const auto* bi = std::get_if<BoxPrimitive>(&si);
+      const auto* bj = std::get_if<BoxPrimitive>(&sj);
       if ((ci != nullptr && cj != nullptr && sameCylinder(*ci, *cj, params.cylinders)) ||
           (pi != nullptr && pj != nullptr && samePlane(*pi, *pj, params)) ||
           (si_s != nullptr && sj_s != nullptr && sameSphere(*si_s, *sj_s, params)) ||
           (ki != nullptr && kj != nullptr && sameCone(*ki, *kj, params)) ||
-          (ti != nullptr && tj != nullptr && sameTorus(*ti, *tj, params))) {
+          (ti != nullptr && tj != nullptr && sameTorus(*ti, *tj, params)) ||
+          (bi != nullptr && bj != nullptr && sameBox(*bi, *bj, params))) {
         uf.join(i, j);
       }
     }
@@ -359,8 +471,16 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
                               " views failed (" + fit.reason + "); kept the best-supported member");
         }
       }
-    } else if (std::holds_alternative<BoxPrimitive>(fused.primitive.shape)) {
-      fused.primitive.id = "box-" + std::to_string(next_box++);  // not merged across views
+    } else if (const auto* box = std::get_if<BoxPrimitive>(&fused.primitive.shape)) {
+      fused.primitive.id = "box-" + std::to_string(next_box++);
+      if (merged) {
+        // One box seen from several poses: the best-supported member's frame, each face at
+        // its points (opposite faces from different poses measure the size).
+        BoxPrimitive b = *box;
+        placeBoxFaces(b, fused.points, params.min_box_face_points);
+        fused.primitive.shape = b;
+        fused.primitive.point_count = fused.points.size();
+      }
     } else if (const auto* tor = std::get_if<TorusSegmentPrimitive>(&fused.primitive.shape)) {
       fused.primitive.id = "tor-" + std::to_string(next_torus++);
       torus_views.push_back(refs[best].view);

@@ -11,6 +11,8 @@ materials:
   cabinet: {albedo: 0.6, color: [0.75, 0.7, 0.4]}
 sensor_poses:
   - {name: front, xyz: [0.0, 0.0, 1.8], look_at: [5.0, 0.0, 0.5]}
+  # Beside the control box, in front of the wall: its other two upright faces (multi-view fusion).
+  - {name: side, xyz: [6.5, 2.5, 1.8], look_at: [5.0, 0.6, 0.25]}
 objects:
   - name: wall
     role: structure

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,7 +13,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "../test_files.h"
 #include "cli_chain.h"
 
 namespace {
@@ -53,6 +56,67 @@ TEST(Shapes, SphereAndControlBoxFoundAtTwoCentimetreNoise) {
   EXPECT_LT(box_offset, kBoxCentreTol_m);
   EXPECT_TRUE(report.at("false_spheres").empty()) << report["false_spheres"].dump();
   EXPECT_TRUE(report.at("false_boxes").empty()) << report["false_boxes"].dump();
+}
+
+// Multi-view fusion of the box: the `front` and `side` poses (each 16 frames, 2 cm) see two
+// different pairs of its upright faces; `artisan model` on both sequences fuses the two boxes
+// and takes each face from its own points, so opposite faces seen from the two poses give the
+// size where one view had to infer its far face.
+TEST(Shapes, ControlBoxFromTwoPosesIsMeasuredFaceByFace) {
+  const fs::path dir = artisan::test_files::scratchDir("e2e", "box_fusion");
+  const std::string scene = std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/shapes.yaml";
+  const std::string d = dir.string();
+  const auto boxErrors = [&](const std::string& name) {
+    std::ifstream in(dir / (name + ".eval.json"));
+    const nlohmann::json report = nlohmann::json::parse(in);
+    std::vector<double> out;
+    const auto& box = report.at("boxes").at(0);
+    if (!box.at("found").get<bool>()) return out;
+    for (int k = 0; k < 3; ++k) out.push_back(box.at("size_error_m")[k].get<double>());
+    out.push_back(box.at("center_offset_m").get<double>());
+    return out;
+  };
+  int seed = 1;
+  for (const char* pose : {"front", "side"}) {
+    ASSERT_EQ(artisan::e2e::runCli("scan " + scene + " --view " + pose + " --frames 16 --seed " +
+                                   std::to_string(seed++) + " --noise 0.02 -o " + d + "/" + pose +
+                                   " >/dev/null"),
+              0);
+  }
+  for (const std::string& run : {std::string("front"), std::string("side"), std::string("both")}) {
+    const std::string frames = run == "both" ? d + "/front/frame-*.pcd " + d + "/side/frame-*.pcd"
+                                             : d + "/" + run + "/frame-*.pcd";
+    ASSERT_EQ(artisan::e2e::runCli("model " + frames + " -o " + d + "/" + run + ".json >/dev/null"),
+              0);
+    ASSERT_EQ(artisan::e2e::runCli("eval " + d + "/" + run + ".json --truth " + scene +
+                                   " --json > " + d + "/" + run + ".eval.json"),
+              0);
+  }
+  double worst_view = 0.0;
+  for (const char* view : {"front", "side"}) {
+    const std::vector<double> e = boxErrors(view);
+    ASSERT_EQ(e.size(), 4u) << view << ": box not found";
+    std::printf("%s: box size errors %+.1f %+.1f %+.1f mm, centre %.1f mm\n", view, 1e3 * e[0],
+                1e3 * e[1], 1e3 * e[2], 1e3 * e[3]);
+    double worst = 0.0;
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(e[k]));
+    worst_view = std::max(worst_view, worst);
+  }
+  const std::vector<double> fused = boxErrors("both");
+  ASSERT_EQ(fused.size(), 4u) << "fused box not found";
+  std::printf("fused: box size errors %+.1f %+.1f %+.1f mm, centre %.1f mm\n", 1e3 * fused[0],
+              1e3 * fused[1], 1e3 * fused[2], 1e3 * fused[3]);
+  // kFusedSizeTol: under a pixel's footprint at 5 m (2 cm); each face is the median of
+  // hundreds of points at 5 mm averaged noise, less what smoothing and mixed pixels leave.
+  constexpr double kFusedSizeTol_m = 0.015;
+  constexpr double kFusedCentreTol_m = 0.01;
+  double worst_fused = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(std::abs(fused[k]), kFusedSizeTol_m) << "edge " << k;
+    worst_fused = std::max(worst_fused, std::abs(fused[k]));
+  }
+  EXPECT_LT(fused[3], kFusedCentreTol_m);
+  EXPECT_LT(worst_fused, worst_view);
 }
 
 }  // namespace

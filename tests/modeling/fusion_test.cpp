@@ -1,6 +1,7 @@
-// fuseViews on hand-made views: which cones and elbows of two views are one, and what the merged
-// primitive covers (an elbow: refit on both views' points). (Cylinders, planes and spheres from
-// scanned views: tests/e2e/multiview_test, FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
+// fuseViews on hand-made views: which cones, elbows and boxes of two views are one, and what the
+// merged primitive covers (an elbow: refit on both views' points; a box: each face at its
+// points). (Cylinders, planes and spheres from scanned views: tests/e2e/multiview_test,
+// FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
 #include "artisan/modeling/fusion.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 #include <variant>
 
 #include "artisan/common/error.h"
@@ -169,6 +171,96 @@ TEST(FuseViews, BadTorusAngleOrSphereFractionIsAClearError) {
   p = FusionParams{};
   p.spheres.merge_fraction = 1.0;
   EXPECT_THROW(fuseViews({}, p), Error);
+  p = FusionParams{};
+  p.box_centre_fraction = 0.0;
+  try {
+    fuseViews({}, p);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("0 < box_centre_fraction <= 1"), std::string::npos)
+        << e.what();
+  }
+}
+
+/// Points on the face of the box (centre c, axis-aligned, size s) whose outward normal is
+/// `sign` along axis k: a grid of n x n with Gaussian noise along the normal.
+std::vector<RayPoint> facePoints(const Eigen::Vector3d& c, const Eigen::Vector3d& s, int k,
+                                 double sign, const Eigen::Vector3d& p_FS, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.005);
+  std::vector<RayPoint> out;
+  const int u = (k + 1) % 3, v = (k + 2) % 3;
+  constexpr int n = 8;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      Eigen::Vector3d q = c;
+      q(k) += sign * 0.5 * s(k) + noise(rng);
+      q(u) += ((i + 0.5) / n - 0.5) * s(u);
+      q(v) += ((j + 0.5) / n - 0.5) * s(v);
+      out.push_back({q, p_FS, 0.005});
+    }
+  }
+  return out;
+}
+
+// A control box (0.6 x 0.4 x 0.8 m) seen from two poses: one sees its -x and -y faces, the
+// other its +x and +y faces, each view's box off by a few centimetres in depth (the far face
+// guessed from the other visible face's extent). Fused, the box takes each face from its own
+// points: its size along x and y from two opposite faces. A box 1 m away stays its own.
+TEST(FuseViews, OneBoxFromTwoPosesTakesEachFaceFromItsPoints) {
+  std::mt19937 rng(5);
+  const Eigen::Vector3d centre(5, 0, 0.4), size(0.6, 0.4, 0.8);
+  const Eigen::Vector3d p_a(0, -3, 1), p_b(10, 3, 1);
+  BoxPrimitive seen_a;
+  seen_a.X_FB.translation() = centre + Eigen::Vector3d(0.02, 0.015, 0);
+  seen_a.size_m = size + Eigen::Vector3d(0.04, 0.03, 0);
+  BoxPrimitive seen_b;
+  // b's frame: its axes are a's permuted and flipped (x_b = -y, y_b = x).
+  seen_b.X_FB.linear() << 0, 1, 0, -1, 0, 0, 0, 0, 1;
+  seen_b.X_FB.translation() = centre + Eigen::Vector3d(-0.025, -0.01, 0.005);
+  seen_b.size_m = Eigen::Vector3d(size.y() - 0.02, size.x() - 0.05, size.z() + 0.01);
+  ViewModel a = view("a", p_a);
+  ViewModel b = view("b", p_b);
+  Primitive box_a;
+  box_a.id = "box-1";
+  box_a.shape = seen_a;
+  a.primitives.push_back(box_a);
+  a.support.emplace_back();
+  for (int k : {0, 1}) {
+    const auto f = facePoints(centre, size, k, -1.0, p_a, rng);
+    a.support.back().insert(a.support.back().end(), f.begin(), f.end());
+  }
+  const auto top_a = facePoints(centre, size, 2, +1.0, p_a, rng);
+  a.support.back().insert(a.support.back().end(), top_a.begin(), top_a.end());
+  a.primitives.back().point_count = a.support.back().size();
+  Primitive box_b;
+  box_b.id = "box-1";
+  box_b.shape = seen_b;
+  b.primitives.push_back(box_b);
+  b.support.emplace_back();
+  for (int k : {0, 1}) {
+    const auto f = facePoints(centre, size, k, +1.0, p_b, rng);
+    b.support.back().insert(b.support.back().end(), f.begin(), f.end());
+  }
+  b.primitives.back().point_count = b.support.back().size() - 10;  // a is the better supported
+  BoxPrimitive other = seen_a;
+  other.X_FB.translation().y() += 1.0;
+  add(b, "box-2", other, 30);
+  const FusionResult r = fuseViews({a, b});
+  const auto boxes = ofKind<BoxPrimitive>(r);
+  ASSERT_EQ(boxes.size(), 2u);
+  const FusedPrimitive& merged = boxes[0]->members.size() == 2 ? *boxes[0] : *boxes[1];
+  ASSERT_EQ(merged.members.size(), 2u);
+  const auto& fused = std::get<BoxPrimitive>(merged.primitive.shape);
+  // kFaceTol: the median of 64 points at 5 mm noise is good to ~1 mm; 3 mm allows for it.
+  constexpr double kFaceTol = 0.003;
+  EXPECT_NEAR(fused.size_m.x(), size.x(), 2 * kFaceTol);
+  EXPECT_NEAR(fused.size_m.y(), size.y(), 2 * kFaceTol);
+  EXPECT_NEAR(fused.X_FB.translation().x(), centre.x(), kFaceTol);
+  EXPECT_NEAR(fused.X_FB.translation().y(), centre.y(), kFaceTol);
+  // z: only the top face seen; it is placed at its points, the size kept from a.
+  EXPECT_NEAR(fused.size_m.z(), seen_a.size_m.z(), 1e-12);
+  EXPECT_NEAR(fused.X_FB.translation().z() + 0.5 * fused.size_m.z(), centre.z() + 0.5 * size.z(),
+              kFaceTol);
 }
 
 }  // namespace

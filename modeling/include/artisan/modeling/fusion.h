@@ -25,8 +25,11 @@
 /// best-supported one with its arc grown over the others' (fitTorusAlongRays). Cones (their
 /// mean-radius cylinders one by sameCylinder, radii agreeing at each other's middle) are merged
 /// into their best-supported member with the extent grown over the others' and refit on all
-/// their points along each point's own ray (fitConeAlongRays). Boxes and quadric patches are
-/// passed through. A failed refit
+/// their points along each point's own ray (fitConeAlongRays). Boxes (axes paired up, centres
+/// close: max_box_axis_angle_rad, box_centre_fraction) are merged into the best-supported one,
+/// each of its six faces moved to the median of the merged faces' points that lie on it, so
+/// that opposite faces seen from different poses give the size. Quadric patches are passed
+/// through. A failed refit
 /// keeps the best-supported member (noted in `notes`).
 ///
 /// All views must share the frame F (scan files of a site are all in the site's frame; the
@@ -60,10 +63,10 @@ struct ViewModel {
 };
 
 /// The view of one reconstruction: supporting points of primitive k are the pixels of
-/// result.quadric_labels equal to primitives[k].region, taken from `averaged` (the temporally
-/// averaged, unsmoothed image of the same ROI, as the extraction refines cylinders on), with
-/// origin averaged.p_FS and sigma result.sigma_m. Throws artisan::Error when `averaged` does not
-/// match the result's ROI.
+/// result.quadric_labels equal to primitives[k].region (a box: to its face_regions), taken from
+/// `averaged` (the temporally averaged, unsmoothed image of the same ROI, as the extraction refines
+/// cylinders on), with origin averaged.p_FS and sigma result.sigma_m. Throws artisan::Error when
+/// `averaged` does not match the result's ROI.
 ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
                         const Eigen::Isometry3d& X_FS, std::string name);
 
@@ -93,6 +96,17 @@ struct FusionParams {
   TorusParams tori;
   /// A merged reducer is refit (fitConeAlongRays) with these params.
   ConeParams cones;
+  /// Boxes are one when each axis of one has an axis of the other within this angle
+  /// (either sign), (0, pi/4] ...
+  double max_box_axis_angle_rad = 10.0 * std::numbers::pi / 180.0;
+  /// ... and their centres are within this fraction of the larger size along each axis,
+  /// (0, 1]. Default 0.25: two views of one box measure it alike; a neighbouring box is a
+  /// whole size away.
+  double box_centre_fraction = 0.25;
+  /// A merged box's face is placed at the median offset of its points when it has at least
+  /// this many (>= 1); the two faces of an axis, seen from different poses, then give its
+  /// size, where one view had to take the far face from the other visible face's extent.
+  std::size_t min_box_face_points = 20;
 };
 
 struct FusedPrimitive {
