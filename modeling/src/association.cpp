@@ -89,6 +89,35 @@ bool gapHidden(const CylinderPrimitive& a, double radius_m, double lo, double hi
          static_cast<double>(beyond) <= p.max_see_through_fraction * static_cast<double>(rays);
 }
 
+/// Whether a sphere, box or cone of `primitives` sits on a's axis within the axial interval
+/// [lo, hi] (its centre within the larger of its own half size and `radius_m` of the axis
+/// line): an inline component (a valve body, a reducer) between two pipes, which a merge would
+/// run the pipe through.
+bool inlineBodyInGap(const std::vector<Primitive>& primitives, const CylinderPrimitive& a,
+                     double radius_m, double lo, double hi) {
+  for (const Primitive& p : primitives) {
+    Eigen::Vector3d centre;
+    double half_size = 0.0;
+    if (const auto* s = std::get_if<SpherePrimitive>(&p.shape)) {
+      centre = s->center_F;
+      half_size = s->radius_m;
+    } else if (const auto* b = std::get_if<BoxPrimitive>(&p.shape)) {
+      centre = b->X_FB.translation();
+      half_size = 0.5 * b->size_m.minCoeff();
+    } else if (const auto* k = std::get_if<ConePrimitive>(&p.shape)) {
+      centre = k->axis_point_F + 0.5 * (k->extent_min_m + k->extent_max_m) * k->axis_direction_F;
+      half_size = 0.5 * std::min(k->radius_min_end_m, k->radius_max_end_m);
+    } else {
+      continue;
+    }
+    const double s = (centre - a.axis_point_F).dot(a.axis_direction_F);
+    if (s <= lo || s >= hi) continue;
+    if (distanceToLine(centre, a.axis_point_F, a.axis_direction_F) <= std::max(half_size, radius_m))
+      return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate(const CylinderAssociationParams& p) {
@@ -137,9 +166,11 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
       const auto& cb = std::get<CylinderPrimitive>(primitives[cyl[b]].shape);
       if (!coaxial(ca, cb, params)) continue;
       const auto [lo, hi] = axialGap(ca, cb);
+      const double radius_m = 0.5 * (ca.radius_m + cb.radius_m);
+      if (hi > lo && inlineBodyInGap(primitives, ca, radius_m, lo, hi)) continue;
       if (hi - lo <= params.max_extent_gap_m ||
           (mesh != nullptr && hi - lo <= params.max_occluded_gap_m &&
-           gapHidden(ca, 0.5 * (ca.radius_m + cb.radius_m), lo, hi, *mesh, params))) {
+           gapHidden(ca, radius_m, lo, hi, *mesh, params))) {
         uf.join(a, b);
       }
     }

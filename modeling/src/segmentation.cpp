@@ -721,9 +721,12 @@ Eigen::Vector3d oneSidedNormal(const GridMesh& mesh, const std::vector<int>& lab
 
 struct Boundary {
   std::size_t edges = 0;
+  /// Edges whose continuity is tested: not those next to a patch one pixel wide.
+  std::size_t voted = 0;
   std::size_t continuous = 0;
   Boundary& operator+=(const Boundary& o) {
     edges += o.edges;
+    voted += o.voted;
     continuous += o.continuous;
     return *this;
   }
@@ -825,6 +828,25 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
     return normal_cache[i];
   };
   const double cos_max = std::cos(params.max_boundary_normal_angle_rad);
+  // Patches one pixel wide (all in one image row or column: the facets of a pipe a few pixels
+  // across at low noise, each row a straight line that any plane through it fits) have no
+  // normal of their own: their edges do not vote in the continuity test, and E_T decides.
+  std::vector<std::array<int, 4>> span(
+      static_cast<std::size_t>(np),
+      {std::numeric_limits<int>::max(), -1, std::numeric_limits<int>::max(), -1});
+  for (std::size_t i = 0; i < n; ++i) {
+    const int l = planar.labels[i];
+    if (l < 0) continue;
+    const int r = static_cast<int>(i) / w, c = static_cast<int>(i) % w;
+    auto& sp = span[l];
+    sp[0] = std::min(sp[0], r);
+    sp[1] = std::max(sp[1], r);
+    sp[2] = std::min(sp[2], c);
+    sp[3] = std::max(sp[3], c);
+  }
+  const auto linePatch = [&](int l) {
+    return span[l][0] == span[l][1] || span[l][2] == span[l][3];
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const int li = planar.labels[i];
     if (li < 0 || !in_graph[li]) continue;
@@ -837,6 +859,8 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
       if (lj == li || lj < 0 || !in_graph[lj]) continue;
       Boundary& b = boundaries[{std::min(li, lj), std::max(li, lj)}];
       ++b.edges;
+      if (linePatch(li) || linePatch(lj)) continue;
+      ++b.voted;
       const Eigen::Vector3d ni = normalAt(i);
       const Eigen::Vector3d nj = normalAt(j);
       if (ni.allFinite() && nj.allFinite() && std::abs(ni.dot(nj)) >= cos_max) ++b.continuous;
@@ -854,7 +878,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   std::iota(parent.begin(), parent.end(), 0);
   QuadricSegmentation out;
   const auto admissible = [&](const Boundary& b) {
-    return b.edges >= params.min_boundary_edges && 2 * b.continuous >= b.edges;
+    return b.edges >= params.min_boundary_edges && 2 * b.continuous >= b.voted;
   };
   MinQueue queue;
   const auto pushLink = [&](int a, int b, const Boundary& boundary) {

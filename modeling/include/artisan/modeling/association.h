@@ -67,7 +67,10 @@ struct SplitCylinderMerge {
 /// merge, its index after it (an absorbed piece: the index of the cylinder it joined). Throws
 /// artisan::Error on invalid params.
 /// With `mesh` (the view the primitives were extracted from), coaxial pieces whose gap is
-/// wider than max_extent_gap_m are joined when that gap is hidden (max_occluded_gap_m).
+/// wider than max_extent_gap_m are joined when that gap is hidden (max_occluded_gap_m). Pieces
+/// with a sphere, box or cone on their axis in the gap (a valve body, a reducer: an inline
+/// component, centre within the larger of its half size and the pipe radius of the axis) are
+/// two pipes, not one (connectivity.h joins them through it).
 std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& primitives,
                                                     std::vector<int>& quadric_labels,
                                                     const CylinderAssociationParams& params = {},
