@@ -124,6 +124,7 @@ void runModel(const ModelOptions& o) {
       const nlohmann::json written = nlohmann::json::parse(twin::worldToJsonString(world));
       j["primitives"] = written["primitives"];
       if (written.contains("joints")) j["joints"] = written["joints"];
+      if (written.contains("valves")) j["valves"] = written["valves"];
       j["pipe_runs"] = modeling::pipeRuns(world.joints);
       std::printf("%s\n", j.dump(2).c_str());
       return;
@@ -197,6 +198,7 @@ void runModel(const ModelOptions& o) {
     const nlohmann::json written = nlohmann::json::parse(twin::worldToJsonString(world));
     j["primitives"] = written["primitives"];
     if (written.contains("joints")) j["joints"] = written["joints"];
+    if (written.contains("valves")) j["valves"] = written["valves"];
     j["pipe_runs"] = modeling::pipeRuns(world.joints);
     for (const auto& s : result.region_splits) {
       j["region_splits"].push_back({{"region", s.region},
@@ -258,6 +260,13 @@ void runModel(const ModelOptions& o) {
   for (const modeling::PipeJoint& j : world.joints) {
     std::printf("  joint %s %s-%s at (%.3f, %.3f, %.3f) m\n", modeling::toString(j.kind).c_str(),
                 j.a.c_str(), j.b.c_str(), j.p_F.x(), j.p_F.y(), j.p_F.z());
+  }
+  for (const modeling::ValveComposite& v : world.valves) {
+    std::string pipes, parts;
+    for (const std::string& id : v.pipes) pipes += (pipes.empty() ? "" : ", ") + id;
+    for (const std::string& id : v.parts) parts += (parts.empty() ? "" : ", ") + id;
+    std::printf("valve: body %s on %s%s at (%.3f, %.3f, %.3f) m\n", v.body.c_str(), pipes.c_str(),
+                parts.empty() ? "" : (", parts " + parts).c_str(), v.p_F.x(), v.p_F.y(), v.p_F.z());
   }
   for (const auto& s : result.region_splits) {
     std::printf(

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <variant>
 
 #include "artisan/common/error.h"
 
@@ -167,6 +168,98 @@ std::vector<std::vector<std::string>> pipeRuns(const std::vector<PipeJoint>& joi
     runs[it->second].push_back(ids[k]);
   }
   return runs;
+}
+
+std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,
+                                       const ValveParams& params) {
+  ARTISAN_THROW_UNLESS(params.max_end_gap_radii > 0 && params.min_body_radii > 0 &&
+                           params.max_body_radii > params.min_body_radii &&
+                           params.min_part_angle_rad > 0 &&
+                           params.min_part_angle_rad <= 1.5707963267948966,
+                       "valves: need max_end_gap_radii > 0, 0 < min_body_radii < max_body_radii "
+                       "and 0 < min_part_angle_rad <= pi/2, got ",
+                       params.max_end_gap_radii, ", ", params.min_body_radii, ", ",
+                       params.max_body_radii, ", ", params.min_part_angle_rad);
+  const auto distanceToLine = [](const Eigen::Vector3d& p, const Eigen::Vector3d& point,
+                                 const Eigen::Vector3d& dir) {
+    const Eigen::Vector3d d = p - point;
+    return (d - d.dot(dir) * dir).norm();
+  };
+  std::vector<ValveComposite> out;
+  for (const Primitive& body : primitives) {
+    Eigen::Vector3d centre;
+    double half = 0.0;
+    if (const auto* s = std::get_if<SpherePrimitive>(&body.shape)) {
+      centre = s->center_F;
+      half = s->radius_m;
+    } else if (const auto* b = std::get_if<BoxPrimitive>(&body.shape)) {
+      centre = b->X_FB.translation();
+      half = 0.5 * b->size_m.minCoeff();
+    } else {
+      continue;
+    }
+    // Pipes ending at the body, with the side of the body each comes from.
+    struct End {
+      const Primitive* pipe;
+      Eigen::Vector3d axis;  ///< unit, pointing from the body towards the pipe
+    };
+    std::vector<End> ends;
+    for (const Primitive& p : primitives) {
+      const auto* c = std::get_if<CylinderPrimitive>(&p.shape);
+      if (c == nullptr) continue;
+      const Eigen::Vector3d a = c->axis_direction_F.normalized();
+      if (distanceToLine(centre, c->axis_point_F, a) > std::max(c->radius_m, half)) continue;
+      if (half < params.min_body_radii * c->radius_m || half > params.max_body_radii * c->radius_m)
+        continue;
+      const double s = (centre - c->axis_point_F).dot(a);
+      const double gap = std::max(c->extent_min_m - s, s - c->extent_max_m);  // < 0: inside
+      if (gap < 0 || gap > half + params.max_end_gap_radii * c->radius_m) continue;
+      ends.push_back({&p, s < c->extent_min_m ? a : Eigen::Vector3d(-a)});
+    }
+    if (ends.empty()) continue;
+    // Two pipes from opposite sides, collinear: the line through the valve.
+    ValveComposite v;
+    v.body = body.id;
+    v.p_F = centre;
+    std::optional<std::pair<std::size_t, std::size_t>> line;
+    for (std::size_t i = 0; i < ends.size() && !line; ++i) {
+      for (std::size_t j = i + 1; j < ends.size() && !line; ++j) {
+        if (ends[i].axis.dot(ends[j].axis) < -std::cos(5.0 * 3.14159265358979323846 / 180.0))
+          line = std::pair{i, j};
+      }
+    }
+    const Eigen::Vector3d line_axis = ends.front().axis;
+    if (line) {
+      v.pipes = {ends[line->first].pipe->id, ends[line->second].pipe->id};
+    } else {
+      v.pipes = {ends.front().pipe->id};
+    }
+    // Parts across the line through the body.
+    for (const Primitive& p : primitives) {
+      Eigen::Vector3d axis, point;
+      double reach = 0.0;  // the part's distance from the centre along its axis
+      if (const auto* c = std::get_if<CylinderPrimitive>(&p.shape)) {
+        if (std::find(v.pipes.begin(), v.pipes.end(), p.id) != v.pipes.end()) continue;
+        axis = c->axis_direction_F.normalized();
+        point = c->axis_point_F;
+        const double s = (centre - point).dot(axis);
+        reach = std::max({c->extent_min_m - s, s - c->extent_max_m, 0.0});
+      } else if (const auto* t = std::get_if<TorusSegmentPrimitive>(&p.shape)) {
+        axis = t->X_FT.linear().col(2);
+        point = t->X_FT.translation();
+        reach = std::abs((point - centre).dot(axis));
+      } else {
+        continue;
+      }
+      if (std::abs(axis.dot(line_axis)) > std::cos(params.min_part_angle_rad)) continue;
+      if (distanceToLine(centre, point, axis) > half) continue;
+      if (reach > 3.0 * half) continue;
+      v.parts.push_back(p.id);
+    }
+    if (!line && v.parts.empty()) continue;  // one pipe and nothing on it: a cap, a tank
+    out.push_back(std::move(v));
+  }
+  return out;
 }
 
 }  // namespace artisan::modeling

@@ -2,7 +2,8 @@
 // OD 11.4 cm, 4 m away, with a gate valve whose spherical body r 12 cm sits between its two
 // pipes) at 2 cm noise, 16 frames; `artisan model`, `artisan eval --json`. Both pipes and the
 // valve body must be found, the pipes as two cylinders (not one run through the body) joined
-// inline in one pipe run, and nothing else may pass for a cylinder.
+// inline in one pipe run, the valve recorded as a composite (its body and both pipes), and
+// nothing else may pass for a cylinder.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,6 +48,12 @@ TEST(Valve, FourInchLineAndItsValveBodyFoundAtTwoCentimetreNoise) {
   int inline_joints = 0;
   for (const auto& j : world["joints"]) inline_joints += j.at("kind") == "inline";
   EXPECT_EQ(inline_joints, 1) << world["joints"].dump();
+  // ... and one valve: the body with both pipes.
+  ASSERT_TRUE(world.contains("valves")) << world.dump(1);
+  ASSERT_EQ(world["valves"].size(), 1u);
+  const auto& valve = world["valves"][0];
+  EXPECT_EQ(valve.at("body").get<std::string>().rfind("sph-", 0), 0u) << valve.dump();
+  EXPECT_EQ(valve.at("pipes").size(), 2u) << valve.dump();
 }
 
 }  // namespace

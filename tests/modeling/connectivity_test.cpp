@@ -1,5 +1,5 @@
 // Pipe joints from fitted cylinders: inline, elbow and tee found; parallel, crossing and
-// distant pipes not joined; runs are the connected components.
+// distant pipes not joined; runs are the connected components; valves (a body on a line).
 #include "artisan/modeling/connectivity.h"
 
 #include <gtest/gtest.h>
@@ -116,6 +116,67 @@ TEST(PipeJoints, BadParamsThrow) {
   p = {};
   p.min_branch_angle_rad = 0.01;  // below the inline angle
   EXPECT_THROW(findPipeJoints({}, p), Error);
+}
+
+Primitive ball(const std::string& id, const Eigen::Vector3d& centre, double r) {
+  SpherePrimitive sphere;
+  sphere.center_F = centre;
+  sphere.radius_m = r;
+  Primitive p;
+  p.id = id;
+  p.shape = sphere;
+  return p;
+}
+
+// A valve body (r 12 cm) between two pieces of a 4" line (r 5.7 cm) along y, its stem above
+// it: one valve with both pipes and the stem. A ball 1 m off the line, a ball on the line's
+// far end with no part, and a tank-sized ball on a pipe end are no valves.
+TEST(Valves, ABodyBetweenTwoPipesWithItsStemIsOneValve) {
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
+  std::vector<Primitive> prims = {
+      pipe("cyl-1", Eigen::Vector3d(4, -1.5, 1.2), Eigen::Vector3d(4, -0.16, 1.2), 0.057),
+      pipe("cyl-2", Eigen::Vector3d(4, 0.17, 1.2), Eigen::Vector3d(4, 1.5, 1.2), 0.057),
+      ball("sph-1", Eigen::Vector3d(4.004, 0.0, 1.201), 0.12),
+      pipe("cyl-3", Eigen::Vector3d(4, 0, 1.3), Eigen::Vector3d(4, 0, 1.6), 0.02),  // the stem
+      ball("sph-2", Eigen::Vector3d(4, 0, 2.5), 0.12),     // 1 m above: on no pipe
+      ball("sph-3", Eigen::Vector3d(4, 1.65, 1.2), 0.10),  // the line's end, nothing on it
+      pipe("cyl-4", Eigen::Vector3d(0, 3, 0), Eigen::Vector3d(0, 3, 1.0), 0.05),
+      ball("sph-4", Eigen::Vector3d(0, 3, 1.5), 0.45),  // a tank on a nozzle: 9 radii
+      plane("pl-1"),
+  };
+  const auto valves = findValves(prims);
+  ASSERT_EQ(valves.size(), 1u);
+  EXPECT_EQ(valves[0].body, "sph-1");
+  EXPECT_EQ(valves[0].pipes, (std::vector<std::string>{"cyl-1", "cyl-2"}));
+  EXPECT_EQ(valves[0].parts, (std::vector<std::string>{"cyl-3"}));
+  EXPECT_NEAR((valves[0].p_F - Eigen::Vector3d(4.004, 0.0, 1.201)).norm(), 0.0, 1e-12);
+  (void)y;
+}
+
+TEST(Valves, OnePipeAndAPartMakeAValveOnePipeAloneDoesNot) {
+  std::vector<Primitive> prims = {
+      pipe("cyl-1", Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), 0.05),
+      ball("sph-1", Eigen::Vector3d(1.12, 0, 0), 0.1),
+  };
+  EXPECT_TRUE(findValves(prims).empty());
+  prims.push_back(
+      pipe("cyl-2", Eigen::Vector3d(1.12, 0, 0.1), Eigen::Vector3d(1.12, 0, 0.4), 0.015));
+  const auto valves = findValves(prims);
+  ASSERT_EQ(valves.size(), 1u);
+  EXPECT_EQ(valves[0].pipes, (std::vector<std::string>{"cyl-1"}));
+  EXPECT_EQ(valves[0].parts, (std::vector<std::string>{"cyl-2"}));
+}
+
+TEST(Valves, BadParamsThrowWithTheValues) {
+  ValveParams p;
+  p.max_body_radii = 1.0;  // below min_body_radii 1.2
+  try {
+    findValves({}, p);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("0 < min_body_radii < max_body_radii"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "../test_files.h"
 #include "artisan/common/error.h"
@@ -85,6 +86,46 @@ TEST(WorldModel, PipeJointsRoundTripAndAreFoundByConnectPipes) {
   EXPECT_NEAR((back.joints[0].p_F - world.joints[0].p_F).norm(), 0.0, 1e-12);
   // A world without joints writes no "joints" key (files stay as before).
   EXPECT_EQ(worldToJsonString(sampleWorld()).find("joints"), std::string::npos);
+  EXPECT_EQ(worldToJsonString(sampleWorld()).find("valves"), std::string::npos);
+}
+
+TEST(WorldModel, ValvesRoundTripAndAreFoundByConnectPipes) {
+  WorldModel world = sampleWorld();  // cyl-1 along (0, 0.6, 0.8) and a plane
+  const auto& c = std::get<CylinderPrimitive>(world.primitives[0].primitive.shape);
+  // A valve body just beyond cyl-3's far end, a second pipe beyond it.
+  const Eigen::Vector3d a = c.axis_direction_F.normalized();
+  const Eigen::Vector3d centre = c.axis_point_F + (c.extent_max_m + 0.15) * a;
+  WorldPrimitive body;
+  body.primitive.id = "sph-1";
+  body.primitive.shape = modeling::SpherePrimitive{centre, 0.13};
+  world.primitives.push_back(body);
+  WorldPrimitive next = world.primitives[0];
+  next.primitive.id = "cyl-4";
+  auto& n = std::get<CylinderPrimitive>(next.primitive.shape);
+  n.extent_min_m = c.extent_max_m + 0.3;
+  n.extent_max_m = c.extent_max_m + 1.0;
+  world.primitives.push_back(next);
+  connectPipes(world);
+  ASSERT_EQ(world.valves.size(), 1u);
+  EXPECT_EQ(world.valves[0].body, "sph-1");
+  EXPECT_EQ(world.valves[0].pipes, (std::vector<std::string>{"cyl-1", "cyl-4"}));
+  const WorldModel back = worldFromJsonString(worldToJsonString(world), "mem.json");
+  ASSERT_EQ(back.valves.size(), 1u);
+  EXPECT_EQ(back.valves[0].body, "sph-1");
+  EXPECT_EQ(back.valves[0].pipes, world.valves[0].pipes);
+  EXPECT_TRUE(back.valves[0].parts.empty());
+  EXPECT_NEAR((back.valves[0].p_F - centre).norm(), 0.0, 1e-12);
+  // A valve naming a plane as its body, or no pipe, is refused with the place named.
+  std::string text = worldToJsonString(world);
+  const std::string bad_body =
+      std::regex_replace(text, std::regex("\"body\": \"sph-1\""), "\"body\": \"pl-1\"");
+  ASSERT_NE(bad_body, text);
+  try {
+    worldFromJsonString(bad_body, "v.json");
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("valves[0].body"), std::string::npos) << e.what();
+  }
 }
 
 TEST(WorldModel, SaveAndLoadFile) {

@@ -427,6 +427,16 @@ std::string worldToJsonString(const WorldModel& world) {
     }
     j["joints"] = joints;
   }
+  if (!world.valves.empty()) {
+    json valves = json::array();
+    for (const modeling::ValveComposite& v : world.valves) {
+      valves.push_back({{"body", v.body},
+                        {"pipes", v.pipes},
+                        {"parts", v.parts},
+                        {"point", {v.p_F.x(), v.p_F.y(), v.p_F.z()}}});
+    }
+    j["valves"] = valves;
+  }
   return j.dump(1);
 }
 
@@ -459,7 +469,7 @@ WorldModel worldFromJsonString(const std::string& text, const std::string& file)
   if (auto it = j.find("units"); it != j.end() && *it != "m") {
     r.fail("units", "expected \"m\", got " + brief(*it));
   }
-  r.onlyKeys(j, {"format", "version", "units", "primitives", "joints"}, "top level");
+  r.onlyKeys(j, {"format", "version", "units", "primitives", "joints", "valves"}, "top level");
   const json& primitives = r.field(j, "primitives", "top level");
   if (!primitives.is_array()) r.fail("primitives", "expected an array");
   WorldModel world;
@@ -502,6 +512,50 @@ WorldModel worldFromJsonString(const std::string& text, const std::string& file)
       world.joints.push_back(std::move(joint));
     }
   }
+  if (auto it = j.find("valves"); it != j.end()) {
+    if (!it->is_array()) r.fail("valves", "expected an array");
+    const auto kindOf = [&](const std::string& id) -> const modeling::PrimitiveShape* {
+      for (const auto& p : world.primitives) {
+        if (p.primitive.id == id) return &p.primitive.shape;
+      }
+      return nullptr;
+    };
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const std::string where = "valves[" + std::to_string(i) + "]";
+      const json& e = (*it)[i];
+      if (!e.is_object()) r.fail(where, "expected an object");
+      r.onlyKeys(e, {"body", "pipes", "parts", "point"}, where);
+      modeling::ValveComposite v;
+      const json& body = r.field(e, "body", where);
+      if (!body.is_string()) r.fail(where + ".body", "expected a primitive id");
+      v.body = body.get<std::string>();
+      const auto* shape = kindOf(v.body);
+      if (shape == nullptr || !(std::holds_alternative<modeling::SpherePrimitive>(*shape) ||
+                                std::holds_alternative<modeling::BoxPrimitive>(*shape))) {
+        r.fail(where + ".body", brief(body) + " is not a sphere or box of this world");
+      }
+      for (auto [key, ids] : {std::pair{"pipes", &v.pipes}, std::pair{"parts", &v.parts}}) {
+        const json& list = r.field(e, key, where);
+        if (!list.is_array()) r.fail(where + "." + key, "expected an array of primitive ids");
+        for (const json& id : list) {
+          if (!id.is_string()) r.fail(where + "." + key, "expected primitive ids");
+          const auto* s = kindOf(id.get<std::string>());
+          const bool ok =
+              s != nullptr &&
+              (std::string(key) == "pipes" ? std::holds_alternative<modeling::CylinderPrimitive>(*s)
+                                           : !std::holds_alternative<modeling::PlanePrimitive>(*s));
+          if (!ok)
+            r.fail(where + "." + key, brief(id) + " is not a " +
+                                          (std::string(key) == "pipes" ? "cylinder" : "part") +
+                                          " of this world");
+          ids->push_back(id.get<std::string>());
+        }
+      }
+      if (v.pipes.empty()) r.fail(where + ".pipes", "a valve needs at least one pipe");
+      v.p_F = r.vector3(r.field(e, "point", where), where + ".point");
+      world.valves.push_back(std::move(v));
+    }
+  }
   return world;
 }
 
@@ -518,6 +572,7 @@ void connectPipes(WorldModel& world, const modeling::PipeConnectivityParams& par
   primitives.reserve(world.primitives.size());
   for (const WorldPrimitive& p : world.primitives) primitives.push_back(p.primitive);
   world.joints = modeling::findPipeJoints(primitives, params);
+  world.valves = modeling::findValves(primitives);
 }
 
 void saveWorld(const WorldModel& world, const std::filesystem::path& path) {

@@ -62,4 +62,36 @@ std::vector<PipeJoint> findPipeJoints(const std::vector<Primitive>& primitives,
 /// in the order of first appearance in `joints`.
 std::vector<std::vector<std::string>> pipeRuns(const std::vector<PipeJoint>& joints);
 
+/// A valve (issue 6, composites): a body (a sphere or a box) on a pipe line, the pipes that end
+/// at it, and the parts on it across the line (a stem, an actuator, a hand wheel).
+struct ValveComposite {
+  std::string body;                ///< the sphere's or box's id
+  std::vector<std::string> pipes;  ///< cylinders ending at the body on its axis line (1 or 2)
+  std::vector<std::string> parts;  ///< cylinders and torus segments on it across the line
+  Eigen::Vector3d p_F = Eigen::Vector3d::Zero();  ///< the body's centre, metres in F
+};
+
+struct ValveParams {
+  /// A pipe ends at the body when its axis passes within max(pipe radius, the body's
+  /// half-size) of the body's centre and its nearer end lies within the body's half-size plus
+  /// this many pipe radii of it (flanges between). Default 4 (PipeConnectivityParams'
+  /// max_gap_radii). > 0.
+  double max_end_gap_radii = 4.0;
+  /// The body is wider than its pipes: half-size at least this many of the larger pipe's
+  /// radius, and at most max_body_radii (a tank on a nozzle is no valve). Ranges > 0, min < max.
+  double min_body_radii = 1.2;
+  double max_body_radii = 5.0;
+  /// A part's axis (a cylinder's; a torus' bend-plane normal, a hand wheel's spindle) at least
+  /// this angle from the pipes', passes within the body's half-size of its centre, and the part
+  /// reaches within 3 half-sizes of it. Radians, (0, pi/2]. Default 60 degrees.
+  double min_part_angle_rad = 60.0 * 3.14159265358979323846 / 180.0;
+};
+
+/// The valves among `primitives`: every sphere or box that two pipes end at from either side
+/// (collinear within PipeConnectivityParams' inline angle), or one pipe and at least one part,
+/// with its parts. A ball or a box with no pipe on it is not a valve. In the order of the
+/// bodies. Throws artisan::Error for bad params.
+std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,
+                                       const ValveParams& params = {});
+
 }  // namespace artisan::modeling

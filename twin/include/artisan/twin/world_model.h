@@ -26,10 +26,13 @@ struct WorldModel {
   /// How the cylinders join (pipe runs, modeling/connectivity.h); JSON "joints", optional.
   /// Each names two cylinders of `primitives`.
   std::vector<modeling::PipeJoint> joints;
+  /// Valves: a body (sphere or box) with the pipes that end at it and its parts
+  /// (modeling::findValves); JSON "valves", optional. Each names primitives of `primitives`.
+  std::vector<modeling::ValveComposite> valves;
 };
 
-/// Finds the joints between the world's cylinders (modeling::findPipeJoints) and stores them in
-/// world.joints, replacing any there.
+/// Finds the joints between the world's cylinders (modeling::findPipeJoints) and its valves
+/// (modeling::findValves) and stores them in world.joints and world.valves, replacing any there.
 void connectPipes(WorldModel& world, const modeling::PipeConnectivityParams& params = {});
 
 /// Reads a world JSON file; throws artisan::Error naming the file and the problem on any
