@@ -98,12 +98,9 @@ bool inlineBodyInGap(const std::vector<Primitive>& primitives, const CylinderPri
   for (const Primitive& p : primitives) {
     Eigen::Vector3d centre;
     double half_size = 0.0;
-    if (const auto* s = std::get_if<SpherePrimitive>(&p.shape)) {
-      centre = s->center_F;
-      half_size = s->radius_m;
-    } else if (const auto* b = std::get_if<BoxPrimitive>(&p.shape)) {
-      centre = b->X_FB.translation();
-      half_size = 0.5 * b->size_m.minCoeff();
+    if (const auto body = compactBody(p.shape)) {
+      centre = body->centre_F;
+      half_size = body->half_size_m;
     } else if (const auto* k = std::get_if<ConePrimitive>(&p.shape)) {
       centre = k->axis_point_F + 0.5 * (k->extent_min_m + k->extent_max_m) * k->axis_direction_F;
       half_size = 0.5 * std::min(k->radius_min_end_m, k->radius_max_end_m);

@@ -187,17 +187,10 @@ std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,
   };
   std::vector<ValveComposite> out;
   for (const Primitive& body : primitives) {
-    Eigen::Vector3d centre;
-    double half = 0.0;
-    if (const auto* s = std::get_if<SpherePrimitive>(&body.shape)) {
-      centre = s->center_F;
-      half = s->radius_m;
-    } else if (const auto* b = std::get_if<BoxPrimitive>(&body.shape)) {
-      centre = b->X_FB.translation();
-      half = 0.5 * b->size_m.minCoeff();
-    } else {
-      continue;
-    }
+    const auto compact = compactBody(body.shape);
+    if (!compact) continue;
+    const Eigen::Vector3d centre = compact->centre_F;
+    const double half = compact->half_size_m;
     // Pipes ending at the body, with the side of the body each comes from.
     struct End {
       const Primitive* pipe;

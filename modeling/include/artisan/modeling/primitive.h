@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -104,6 +105,21 @@ struct ConePrimitive {
 using PrimitiveShape =
     std::variant<PlanePrimitive, CylinderPrimitive, QuadricPrimitive, SpherePrimitive, BoxPrimitive,
                  TorusSegmentPrimitive, ConePrimitive>;
+
+/// A compact body that can sit on a pipe line (a valve body): its centre and half-size (a
+/// sphere's radius, half a box's smallest edge). nullopt for every other shape.
+struct CompactBody {
+  Eigen::Vector3d centre_F = Eigen::Vector3d::Zero();
+  double half_size_m = 0.0;
+};
+inline std::optional<CompactBody> compactBody(const PrimitiveShape& shape) {
+  if (const auto* s = std::get_if<SpherePrimitive>(&shape))
+    return CompactBody{s->center_F, s->radius_m};
+  if (const auto* b = std::get_if<BoxPrimitive>(&shape)) {
+    return CompactBody{b->X_FB.translation(), 0.5 * b->size_m.minCoeff()};
+  }
+  return std::nullopt;
+}
 
 /// One primitive and the evidence behind it.
 struct Primitive {
