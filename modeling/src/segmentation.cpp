@@ -48,10 +48,14 @@ std::uint64_t orderBits(double x) {
 /// A radix heap (Ahuja, Mehlhorn, Orlin and Tarjan 1990) over the 128-bit key (cost, a, b),
 /// which pops exactly in popsBefore order. It needs every pushed key to be at least the last
 /// minimum it found (a monotone queue): the planar merge pushes only entries costlier than the
-/// queue's current minimum. Entries live in 129 buckets by the highest bit in which their key
-/// differs from that minimum; finding the next minimum redistributes one bucket into lower
-/// ones. Each entry moves a few times, through contiguous memory, instead of sifting through
-/// a binary heap of 10^5 entries with a cache miss per level.
+/// queue's current minimum. The key is read as 32 hexadecimal digits; an entry lives in the
+/// bucket (digit position, digit value) of the highest digit in which it differs from that
+/// minimum, and buckets in (position, value) order hold ever larger keys. Finding the next
+/// minimum redistributes the lowest non-empty bucket into lower positions. Each entry moves a
+/// few times, through contiguous memory, instead of sifting through a binary heap of 10^5
+/// entries with a cache miss per level. Digits of one bit (129 buckets) moved each entry 8.7
+/// times on the benchmark's frame (doubles that agree in their leading bits); hexadecimal
+/// digits move it about a quarter as often.
 class RadixHeap {
  public:
   /// Empties the heap; `expected` entries at once are provisioned.
@@ -63,16 +67,20 @@ class RadixHeap {
     blocks_.reserve(expected / kBlockEntries + 2 * kBuckets);
     free_ = kNil;
     nonempty_ = {};
+    size_ = 0;
     last_hi_ = 0;
     last_lo_ = 0;
   }
-  [[nodiscard]] bool empty() const { return (nonempty_[0] | nonempty_[1] | nonempty_[2]) == 0; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
   /// Whether e can be pushed (its key is not below the last minimum found).
   [[nodiscard]] bool admits(const QueueEntry& e) const {
     const std::uint64_t hi = orderBits(e.cost);
     return hi != last_hi_ ? hi > last_hi_ : lo(e) >= last_lo_;
   }
-  void push(const QueueEntry& e) { put(e); }
+  void push(const QueueEntry& e) {
+    put(e);
+    ++size_;
+  }
   /// The minimum (not empty).
   [[nodiscard]] const QueueEntry& top() {
     settle();
@@ -81,13 +89,20 @@ class RadixHeap {
   void pop() {
     settle();
     bucket0_.pop_back();
+    --size_;
     if (bucket0_.empty()) nonempty_[0] &= ~std::uint64_t{1};
   }
 
  private:
-  static constexpr int kBuckets = 129;
+  /// Bucket 0: the entries equal to the last minimum. Bucket 16 p + v (p = 0..31, v = 1..15):
+  /// the entries whose highest hexadecimal digit differing from it is digit p (of the low 64
+  /// bits for p < 16, of the cost bits above), of value v (above the minimum's digit there).
+  static constexpr int kDigitBits = 4;
+  static constexpr int kDigits = 128 / kDigitBits;
+  static constexpr int kBuckets = kDigits << kDigitBits;
+  static constexpr int kWords = kBuckets / 64;
   static constexpr std::int32_t kNil = -1;
-  /// Buckets 1..128 are lists of blocks from one pool: the entries move between buckets at
+  /// Buckets 1..511 are lists of blocks from one pool: the entries move between buckets at
   /// every settle, and a vector per bucket would leave each bucket with its own megabytes of
   /// capacity (regrown, copied and scattered over the address space).
   static constexpr int kBlockEntries = 42;
@@ -101,11 +116,18 @@ class RadixHeap {
     return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(e.a)) << 32) |
            static_cast<std::uint32_t>(e.b);
   }
+  /// The bucket of a key that differs from the last minimum in the 64-bit half x (from its
+  /// value last there), `base` the half's first digit position.
+  static int bucketOf(std::uint64_t x, std::uint64_t last, int base) {
+    const int digit = (63 - std::countl_zero(x ^ last)) / kDigitBits;
+    const auto value = static_cast<int>((x >> (kDigitBits * digit)) & ((1U << kDigitBits) - 1));
+    return ((base + digit) << kDigitBits) + value;
+  }
   [[nodiscard]] int bucketOf(const QueueEntry& e) const {
     const std::uint64_t hi = orderBits(e.cost);
-    if (hi != last_hi_) return 128 - std::countl_zero(hi ^ last_hi_);
+    if (hi != last_hi_) return bucketOf(hi, last_hi_, kDigits / 2);
     const std::uint64_t l = lo(e);
-    return l != last_lo_ ? 64 - std::countl_zero(l ^ last_lo_) : 0;
+    return l != last_lo_ ? bucketOf(l, last_lo_, 0) : 0;
   }
   std::int32_t newBlock() {
     std::int32_t b = free_;
@@ -151,7 +173,7 @@ class RadixHeap {
   void settle() {
     if ((nonempty_[0] & 1U) != 0) return;
     int k = 0;
-    for (std::size_t word = 0; word < 3; ++word) {
+    for (std::size_t word = 0; word < kWords; ++word) {
       if (nonempty_[word] != 0) {
         k = static_cast<int>(64 * word) + std::countr_zero(nonempty_[word]);
         break;
@@ -189,7 +211,8 @@ class RadixHeap {
   std::array<std::int32_t, kBuckets> tail_{};
   std::array<QueueEntry, kBuckets> min_{};  ///< each bucket's first minimal entry
   std::int32_t free_ = kNil;
-  std::array<std::uint64_t, 3> nonempty_{};
+  std::array<std::uint64_t, kWords> nonempty_{};
+  std::size_t size_ = 0;
   std::uint64_t last_hi_ = 0;
   std::uint64_t last_lo_ = 0;
 };
