@@ -585,8 +585,11 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
     return rj > ri ? 2 : 3;  // 2 = neighbour farther, 3 = neighbour nearer
   };
 
-  // Outliers and mixed pixels.
+  // Outliers and mixed pixels. Bit k of same_neighbour[i]: neighbour k is on i's surface
+  // (relation 1), which the window fit below asks again of every pair one step apart that
+  // survives the cleaning: the same ranges and noise, so the same answer.
   std::vector<float> cleaned = image.range_m;
+  std::vector<std::uint8_t> same_neighbour(image.size(), 0);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const std::size_t i = image.index(r, c);
@@ -599,6 +602,7 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
         relation[k] =
             (rr < 0 || rr >= h || cc < 0 || cc >= w) ? 0 : same(i, k, image.index(rr, cc));
         support += relation[k] == 1 ? 1 : 0;
+        if (relation[k] == 1) same_neighbour[i] |= static_cast<std::uint8_t>(1U << k);
       }
       bool bridge = false;
       if (params.remove_bridges) {
@@ -666,7 +670,7 @@ RangeImage smoothRange(const RangeImage& image, double sigma_m,
           // The centre always takes part; one step away the second term of the gate is 0.
           if (steps == 1) {
             const int k = offset_neighbour[static_cast<std::size_t>(offset)];
-            if (!belowJump(ri, rj, halfChordTo(i, k, j), pairSigma(i, j))) continue;
+            if ((same_neighbour[i] & (1U << k)) == 0) continue;  // belowJump, from the cleaning
           } else if (steps > 1) {
             const double angle = rayAngle(image.ray_F[i], image.ray_F[j]);
             const double g = jumpThreshold_m(0.5 * (ri + rj), angle, pairSigma(i, j),
