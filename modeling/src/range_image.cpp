@@ -347,6 +347,35 @@ std::vector<WindowSample> windowFits(const RangeImage& image, int rad, int strid
   return out;
 }
 
+/// Sorts the samples by range into `bands` equal bands as std::sort by range would: a stable
+/// radix sort (three passes instead of 16k log 16k mispredicted comparisons, about a tenth of
+/// the noise estimate). Which of the samples of equal range comes first can differ, and
+/// matters to bandEstimate only when such samples straddle a band boundary (within a band,
+/// the quantile of s2 and the sum of the integral dof do not depend on the order): then it
+/// sorts with std::sort instead.
+void sortByRange(std::vector<WindowSample>& samples, std::size_t bands) {
+  const auto byRange = [](const WindowSample& a, const WindowSample& b) {
+    return a.range_m < b.range_m;
+  };
+  // (index, range key), the index above bit 32 (radixSort's third pass reads bits 22..32).
+  constexpr int kIndexShift = 33;
+  std::vector<std::uint64_t> keys(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    keys[i] = (static_cast<std::uint64_t>(i) << kIndexShift) | floatKey(samples[i].range_m);
+  radixSort(keys, 32);
+  const auto at = [&](std::size_t k) { return samples[keys[k] >> kIndexShift].range_m; };
+  for (std::size_t b = 1; b < bands; ++b) {
+    const std::size_t lo = samples.size() * b / bands;
+    if (lo > 0 && lo < samples.size() && at(lo - 1) == at(lo)) {
+      std::sort(samples.begin(), samples.end(), byRange);
+      return;
+    }
+  }
+  std::vector<WindowSample> sorted(samples.size());
+  for (std::size_t k = 0; k < keys.size(); ++k) sorted[k] = samples[keys[k] >> kIndexShift];
+  samples.swap(sorted);
+}
+
 /// Per band, the `q` quantile of the window variances divided by the same quantile of
 /// chi^2_dof / dof (Wilson-Hilferty), so that white Gaussian noise gives sigma at any q.
 /// `typical_sigma`: also the median over the image's pixels (NoiseEstimate::sigma_m); without
@@ -360,10 +389,9 @@ NoiseEstimate bandEstimate(std::vector<WindowSample> samples, const RangeImage& 
     out.sigma_m = params.min_sigma_m;
     return out;
   }
-  std::sort(samples.begin(), samples.end(),
-            [](const WindowSample& a, const WindowSample& b) { return a.range_m < b.range_m; });
   const std::size_t bands = std::clamp<std::size_t>(samples.size() / params.min_samples_per_band, 1,
                                                     static_cast<std::size_t>(params.max_bands));
+  sortByRange(samples, bands);
   std::vector<float> s2;
   for (std::size_t b = 0; b < bands; ++b) {
     const std::size_t lo = samples.size() * b / bands;
