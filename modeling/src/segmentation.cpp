@@ -54,8 +54,9 @@ std::uint64_t orderBits(double x) {
 /// minimum redistributes the lowest non-empty bucket into lower positions. Each entry moves a
 /// few times, through contiguous memory, instead of sifting through a binary heap of 10^5
 /// entries with a cache miss per level. Digits of one bit (129 buckets) moved each entry 8.7
-/// times on the benchmark's frame (doubles that agree in their leading bits); hexadecimal
-/// digits move it about a quarter as often.
+/// times on the benchmark's frame (doubles that agree in their leading bits), hexadecimal
+/// digits 4.9 times (the stage about 71 -> 63 ms). Measured no better: 2-bit digits, 8-bit
+/// digits (4096 buckets), blocks of 21 entries, and a small binary heap for the lowest bucket.
 class RadixHeap {
  public:
   /// Empties the heap; `expected` entries at once are provisioned.
