@@ -132,7 +132,6 @@ Primitive ball(const std::string& id, const Eigen::Vector3d& centre, double r) {
 // it: one valve with both pipes and the stem. A ball 1 m off the line, a ball on the line's
 // far end with no part, and a tank-sized ball on a pipe end are no valves.
 TEST(Valves, ABodyBetweenTwoPipesWithItsStemIsOneValve) {
-  const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
   std::vector<Primitive> prims = {
       pipe("cyl-1", Eigen::Vector3d(4, -1.5, 1.2), Eigen::Vector3d(4, -0.16, 1.2), 0.057),
       pipe("cyl-2", Eigen::Vector3d(4, 0.17, 1.2), Eigen::Vector3d(4, 1.5, 1.2), 0.057),
@@ -150,7 +149,6 @@ TEST(Valves, ABodyBetweenTwoPipesWithItsStemIsOneValve) {
   EXPECT_EQ(valves[0].pipes, (std::vector<std::string>{"cyl-1", "cyl-2"}));
   EXPECT_EQ(valves[0].parts, (std::vector<std::string>{"cyl-3"}));
   EXPECT_NEAR((valves[0].p_F - Eigen::Vector3d(4.004, 0.0, 1.201)).norm(), 0.0, 1e-12);
-  (void)y;
 }
 
 TEST(Valves, OnePipeAndAPartMakeAValveOnePipeAloneDoesNot) {
