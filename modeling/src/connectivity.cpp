@@ -172,14 +172,15 @@ std::vector<std::vector<std::string>> pipeRuns(const std::vector<PipeJoint>& joi
 
 std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,
                                        const ValveParams& params) {
-  ARTISAN_THROW_UNLESS(params.max_end_gap_radii > 0 && params.min_body_radii > 0 &&
-                           params.max_body_radii > params.min_body_radii &&
-                           params.min_part_angle_rad > 0 &&
-                           params.min_part_angle_rad <= 1.5707963267948966,
-                       "valves: need max_end_gap_radii > 0, 0 < min_body_radii < max_body_radii "
-                       "and 0 < min_part_angle_rad <= pi/2, got ",
-                       params.max_end_gap_radii, ", ", params.min_body_radii, ", ",
-                       params.max_body_radii, ", ", params.min_part_angle_rad);
+  ARTISAN_THROW_UNLESS(
+      params.max_end_gap_radii > 0 && params.min_body_radii > 0 &&
+          params.max_body_radii > params.min_body_radii && params.min_part_angle_rad > 0 &&
+          params.min_part_angle_rad <= 1.5707963267948966 && params.max_inline_angle_rad > 0 &&
+          params.max_inline_angle_rad < 1.5707963267948966,
+      "valves: need max_end_gap_radii > 0, 0 < min_body_radii < max_body_radii, "
+      "0 < min_part_angle_rad <= pi/2 and 0 < max_inline_angle_rad < pi/2, got ",
+      params.max_end_gap_radii, ", ", params.min_body_radii, ", ", params.max_body_radii, ", ",
+      params.min_part_angle_rad, ", ", params.max_inline_angle_rad);
   const auto distanceToLine = [](const Eigen::Vector3d& p, const Eigen::Vector3d& point,
                                  const Eigen::Vector3d& dir) {
     const Eigen::Vector3d d = p - point;
@@ -217,15 +218,24 @@ std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,
     std::optional<std::pair<std::size_t, std::size_t>> line;
     for (std::size_t i = 0; i < ends.size() && !line; ++i) {
       for (std::size_t j = i + 1; j < ends.size() && !line; ++j) {
-        if (ends[i].axis.dot(ends[j].axis) < -std::cos(5.0 * 3.14159265358979323846 / 180.0))
+        if (ends[i].axis.dot(ends[j].axis) < -std::cos(params.max_inline_angle_rad))
           line = std::pair{i, j};
       }
     }
-    const Eigen::Vector3d line_axis = ends.front().axis;
+    // Without a line through it, the body's pipe is the widest cylinder ending at it (a stem
+    // or an actuator standing on the body ends at it too).
+    std::size_t widest = 0;
+    for (std::size_t i = 1; i < ends.size(); ++i) {
+      if (std::get<CylinderPrimitive>(ends[i].pipe->shape).radius_m >
+          std::get<CylinderPrimitive>(ends[widest].pipe->shape).radius_m)
+        widest = i;
+    }
+    const std::size_t first = line ? line->first : widest;
+    const Eigen::Vector3d line_axis = ends[first].axis;
     if (line) {
       v.pipes = {ends[line->first].pipe->id, ends[line->second].pipe->id};
     } else {
-      v.pipes = {ends.front().pipe->id};
+      v.pipes = {ends[widest].pipe->id};
     }
     // Parts across the line through the body.
     for (const Primitive& p : primitives) {

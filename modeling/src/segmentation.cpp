@@ -143,7 +143,8 @@ class RadixHeap {
     block.count = 0;
     return b;
   }
-  void put(const QueueEntry& e) {
+  // By value: settle() passes entries of blocks_, which newBlock() may reallocate.
+  void put(const QueueEntry e) {
     const int k = bucketOf(e);
     nonempty_[static_cast<std::size_t>(k >> 6)] |= std::uint64_t{1} << (k & 63);
     if (k == 0) {

@@ -151,6 +151,27 @@ TEST(Valves, ABodyBetweenTwoPipesWithItsStemIsOneValve) {
   EXPECT_NEAR((valves[0].p_F - Eigen::Vector3d(4.004, 0.0, 1.201)).norm(), 0.0, 1e-12);
 }
 
+// The stem (r 3 cm: it ends at the body like a pipe would) listed first: the line is still the
+// pipes', and with one pipe the pipe is the widest cylinder ending at the body, the stem its
+// part.
+TEST(Valves, TheStemIsAPartWhateverTheOrder) {
+  std::vector<Primitive> prims = {
+      pipe("cyl-3", Eigen::Vector3d(4, 0, 1.32), Eigen::Vector3d(4, 0, 1.6), 0.03),  // the stem
+      pipe("cyl-1", Eigen::Vector3d(4, -1.5, 1.2), Eigen::Vector3d(4, -0.16, 1.2), 0.057),
+      pipe("cyl-2", Eigen::Vector3d(4, 0.17, 1.2), Eigen::Vector3d(4, 1.5, 1.2), 0.057),
+      ball("sph-1", Eigen::Vector3d(4, 0, 1.2), 0.12),
+  };
+  auto valves = findValves(prims);
+  ASSERT_EQ(valves.size(), 1u);
+  EXPECT_EQ(valves[0].pipes, (std::vector<std::string>{"cyl-1", "cyl-2"}));
+  EXPECT_EQ(valves[0].parts, (std::vector<std::string>{"cyl-3"}));
+  prims.erase(prims.begin() + 2);  // one pipe left
+  valves = findValves(prims);
+  ASSERT_EQ(valves.size(), 1u);
+  EXPECT_EQ(valves[0].pipes, (std::vector<std::string>{"cyl-1"}));
+  EXPECT_EQ(valves[0].parts, (std::vector<std::string>{"cyl-3"}));
+}
+
 TEST(Valves, OnePipeAndAPartMakeAValveOnePipeAloneDoesNot) {
   std::vector<Primitive> prims = {
       pipe("cyl-1", Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 0, 0), 0.05),

@@ -85,10 +85,13 @@ struct ValveParams {
   /// this angle from the pipes', passes within the body's half-size of its centre, and the part
   /// reaches within 3 half-sizes of it. Radians, (0, pi/2]. Default 60 degrees.
   double min_part_angle_rad = 60.0 * 3.14159265358979323846 / 180.0;
+  /// Two pipes make the line through the body when their axes are within this angle
+  /// (PipeConnectivityParams::max_inline_angle_rad). Radians, (0, pi/2). Default 5 degrees.
+  double max_inline_angle_rad = 5.0 * 3.14159265358979323846 / 180.0;
 };
 
 /// The valves among `primitives`: every sphere or box that two pipes end at from either side
-/// (collinear within PipeConnectivityParams' inline angle), or one pipe and at least one part,
+/// (collinear within max_inline_angle_rad), or one pipe (the widest) and at least one part,
 /// with its parts. A ball or a box with no pipe on it is not a valve. In the order of the
 /// bodies. Throws artisan::Error for bad params.
 std::vector<ValveComposite> findValves(const std::vector<Primitive>& primitives,

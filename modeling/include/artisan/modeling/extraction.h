@@ -54,7 +54,9 @@ struct ExtractionParams {
   /// every cylinder); the fit then settles anywhere in that valley. Measured on the testbed at
   /// the paper's noise (seeds 1-3, session 7): such fits had sigma_r / r of 0.25-1.5 (a 1" pipe
   /// fitted at r 11.7-17 cm, 30 wall points at r 20 cm); every pipe found had 0.08 or less.
-  /// Range > 0; infinity turns the test off. Default 1/3 (3 sigma).
+  /// Range > 0; infinity turns the test off. Default 1/3 (3 sigma). A singular covariance
+  /// (NaN sigma) is not judged here: requiring a finite sigma rejected a noise-free fit in
+  /// FitCylinder.RecoversRadiusAlongRays, whose numerical Jacobian came out rank-deficient.
   double max_radius_sigma_ratio = 1.0 / 3.0;
   /// ... and significantly better than the plane through the same points: the residual
   /// reduction n (rms_plane^2 - s^2) / s^2 with s = max(rms_cyl, region noise) (a chi-square
