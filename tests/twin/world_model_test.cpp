@@ -91,8 +91,9 @@ TEST(WorldModel, PipeJointsRoundTripAndAreFoundByConnectPipes) {
 
 TEST(WorldModel, ValvesRoundTripAndAreFoundByConnectPipes) {
   WorldModel world = sampleWorld();  // cyl-1 along (0, 0.6, 0.8) and a plane
-  const auto& c = std::get<CylinderPrimitive>(world.primitives[0].primitive.shape);
-  // A valve body just beyond cyl-3's far end, a second pipe beyond it.
+  // A copy: the push_backs below reallocate world.primitives.
+  const CylinderPrimitive c = std::get<CylinderPrimitive>(world.primitives[0].primitive.shape);
+  // A valve body just beyond cyl-1's far end, a second pipe beyond it.
   const Eigen::Vector3d a = c.axis_direction_F.normalized();
   const Eigen::Vector3d centre = c.axis_point_F + (c.extent_max_m + 0.15) * a;
   WorldPrimitive body;
