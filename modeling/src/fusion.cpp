@@ -56,6 +56,15 @@ bool samePlane(const PlanePrimitive& a, const PlanePrimitive& b, const FusionPar
   return ba.intersects(bb);
 }
 
+/// A refit's RMS and 1-sigma figures onto the fused primitive.
+void takeFitFigures(Primitive& p, double rms_m, double sigma_radius_m, double sigma_axis_rad,
+                    double sigma_position_m) {
+  p.fit_rms_m = rms_m;
+  p.sigma_radius_m = sigma_radius_m;
+  p.sigma_axis_rad = sigma_axis_rad;
+  p.sigma_position_m = sigma_position_m;
+}
+
 /// For each axis of a, the index of b's axis parallel to it (either sign) within
 /// max_box_axis_angle_rad; nullopt unless all three pair up.
 std::optional<std::array<int, 3>> pairedAxes(const BoxPrimitive& a, const BoxPrimitive& b,
@@ -85,10 +94,9 @@ bool sameBox(const BoxPrimitive& a, const BoxPrimitive& b, const FusionParams& p
 
 /// `box` with each face that has at least `min_points` of `points` on it (the face nearest a
 /// point in the box's frame, the point within the face's outline less a 10% band along its
-/// edges) moved to their median offset; an axis whose two faces both moved
-/// takes its size from them, one whose single face moved keeps its size. Returns the number of
-/// faces moved.
-int placeBoxFaces(BoxPrimitive& box, const std::vector<RayPoint>& points, std::size_t min_points) {
+/// edges) moved to their median offset; an axis whose two faces both moved takes its size from
+/// them, one whose single face moved keeps its size.
+void placeBoxFaces(BoxPrimitive& box, const std::vector<RayPoint>& points, std::size_t min_points) {
   // The band along each edge of a face whose points are not used, as a fraction of the size.
   constexpr double kEdgeBand = 0.1;
   std::array<std::vector<double>, 6> on_face;  // 2k: -axis k, 2k+1: +axis k
@@ -117,7 +125,6 @@ int placeBoxFaces(BoxPrimitive& box, const std::vector<RayPoint>& points, std::s
     std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
     return v[v.size() / 2];
   };
-  int moved = 0;
   Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) {
     const bool lo_seen = on_face[2 * k].size() >= min_points;
@@ -127,21 +134,17 @@ int placeBoxFaces(BoxPrimitive& box, const std::vector<RayPoint>& points, std::s
       lo = median(on_face[2 * k]);
       hi = median(on_face[2 * k + 1]);
       if (!(hi > lo)) continue;  // inconsistent: keep the box's own
-      moved += 2;
     } else if (lo_seen) {
       lo = median(on_face[2 * k]);
       hi = lo + box.size_m(k);
-      ++moved;
     } else if (hi_seen) {
       hi = median(on_face[2 * k + 1]);
       lo = hi - box.size_m(k);
-      ++moved;
     }
     box.size_m(k) = hi - lo;
     centre_B(k) = 0.5 * (lo + hi);
   }
   box.X_FB.translation() = box.X_FB * centre_B;
-  return moved;
 }
 
 /// Least-squares plane through `points`, normal on the side of `reference_normal`.
@@ -433,11 +436,9 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
         CylinderPrimitive c = fit.cylinder;
         c.radius_quadric_m = cyl->radius_quadric_m;
         fused.primitive.shape = c;
-        fused.primitive.fit_rms_m = fit.rms_m;
         fused.primitive.point_count = fit.point_count;
-        fused.primitive.sigma_radius_m = fit.sigma_radius_m;
-        fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
-        fused.primitive.sigma_position_m = fit.sigma_position_m;
+        takeFitFigures(fused.primitive, fit.rms_m, fit.sigma_radius_m, fit.sigma_axis_rad,
+                       fit.sigma_position_m);
       } else {
         out.notes.push_back(fused.primitive.id + ": along-ray refit failed (" + fit.reason +
                             "); kept the best-supported member");
@@ -501,10 +502,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
           TorusSegmentPrimitive refit = fit.torus;
           refit.joins = joins;
           fused.primitive.shape = refit;
-          fused.primitive.fit_rms_m = fit.rms_m;
-          fused.primitive.sigma_radius_m = fit.sigma_minor_radius_m;
-          fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
-          fused.primitive.sigma_position_m = fit.sigma_position_m;
+          takeFitFigures(fused.primitive, fit.rms_m, fit.sigma_minor_radius_m, fit.sigma_axis_rad,
+                         fit.sigma_position_m);
         } else {
           out.notes.push_back(fused.primitive.id + ": elbow refit on " + std::to_string(g.size()) +
                               " views failed (" + fit.reason +
@@ -525,10 +524,8 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
         const ConeFitResult fit = fitConeAlongRays(fused.points, c, params.cones);
         if (fit.ok) {
           fused.primitive.shape = fit.cone;
-          fused.primitive.fit_rms_m = fit.rms_m;
-          fused.primitive.sigma_radius_m = fit.sigma_radius_m;
-          fused.primitive.sigma_axis_rad = fit.sigma_axis_rad;
-          fused.primitive.sigma_position_m = fit.sigma_position_m;
+          takeFitFigures(fused.primitive, fit.rms_m, fit.sigma_radius_m, fit.sigma_axis_rad,
+                         fit.sigma_position_m);
         } else {
           out.notes.push_back(fused.primitive.id + ": reducer refit on " +
                               std::to_string(g.size()) + " views failed (" + fit.reason +
