@@ -39,6 +39,7 @@ struct ModelOptions {
   bool no_cones = false;
   bool region_split = false;
   bool plane_along_rays = false;
+  bool corner_along_rays = false;
   double sigma_m = 0.0;
 };
 
@@ -86,6 +87,7 @@ void runModel(const ModelOptions& o) {
   params.extraction.cone.enabled = !o.no_cones;
   params.region_split.enabled = o.region_split;
   params.extraction.plane_residuals_along_rays = o.plane_along_rays;
+  params.extraction.corner_residuals_along_rays = o.corner_along_rays;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -329,6 +331,10 @@ void addModelCommand(CLI::App& app) {
                 "Judge each cylinder against the plane fitted along the rays (as the cylinder "
                 "is) instead of the orthogonal least-squares plane; more pipes found, and more "
                 "false cylinders (README)");
+  cmd->add_flag("--corner-along-rays", options->corner_along_rays,
+                "Also reject a cylinder that two planes meeting at a corner explain better along "
+                "the rays (a square post seen nearly face-on); fewer false cylinders with "
+                "--region-split, and thin pipes lost (README)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -161,6 +161,95 @@ double cornerCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
   return std::sqrt(best / static_cast<double>(n));
 }
 
+/// The corner rival of cornerCrossSectionRms measured along the rays from p_FS: the two
+/// planes parallel to the cylinder's axis, split where the points ordered by angle about the
+/// axis change face, each fitted along the rays (reweighted by 1 / cos^2 of the incidence, as
+/// planeRmsAlongRays). Returns the RMS of the residuals along the rays; NaN with fewer than 10
+/// points.
+double cornerRmsAlongRays(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& p_FS,
+                          const CylinderPrimitive& cyl) {
+  constexpr std::size_t kMinSide = 5;
+  constexpr double kMinCos = 0.1;  // as planeRmsAlongRays: a grazing ray's range says little
+  const std::size_t n = pts.size();
+  if (n < 2 * kMinSide) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector3d d = cyl.axis_direction_F;
+  const Eigen::Vector3d e1 = perpendicular(d);
+  const Eigen::Vector3d e2 = d.cross(e1);
+  struct Sample {
+    double angle;
+    Eigen::Vector2d uv;
+    Eigen::Vector2d ray;  // the unit ray's component across the axis
+  };
+  std::vector<Sample> s;
+  s.reserve(n);
+  for (const Eigen::Vector3d& p : pts) {
+    const Eigen::Vector3d q = p - cyl.axis_point_F;
+    const Eigen::Vector3d u = (p - p_FS).normalized();
+    const Eigen::Vector2d uv(q.dot(e1), q.dot(e2));
+    s.push_back({std::atan2(uv.y(), uv.x()), uv, Eigen::Vector2d(u.dot(e1), u.dot(e2))});
+  }
+  std::sort(s.begin(), s.end(), [](const Sample& a, const Sample& b) { return a.angle < b.angle; });
+  // Start at the largest angular gap so that the arc does not wrap.
+  std::size_t start = 0;
+  double widest = 2 * std::numbers::pi - (s.back().angle - s.front().angle);
+  for (std::size_t i = 1; i < n; ++i) {
+    if (s[i].angle - s[i - 1].angle > widest) {
+      widest = s[i].angle - s[i - 1].angle;
+      start = i;
+    }
+  }
+  std::rotate(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(start), s.end());
+  // A plane parallel to the axis is a line in the cross-section; a point's residual along its
+  // ray is its distance to the line over the cosine between the line's normal and the ray.
+  std::vector<double> w(n);
+  const auto lineSse = [&](std::size_t lo, std::size_t hi) {
+    std::fill(w.begin() + static_cast<std::ptrdiff_t>(lo),
+              w.begin() + static_cast<std::ptrdiff_t>(hi), 1.0);
+    double sse = 0.0;
+    for (int round = 0; round < 4; ++round) {
+      double sw = 0.0;
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (std::size_t i = lo; i < hi; ++i) {
+        sw += w[i];
+        mean += w[i] * s[i].uv;
+      }
+      mean /= sw;
+      Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+      for (std::size_t i = lo; i < hi; ++i) {
+        const Eigen::Vector2d x = s[i].uv - mean;
+        scatter.noalias() += w[i] * x * x.transpose();
+      }
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig;
+      eig.computeDirect(scatter);
+      const Eigen::Vector2d normal = eig.eigenvectors().col(0);
+      sse = 0.0;
+      for (std::size_t i = lo; i < hi; ++i) {
+        const double c = std::max(kMinCos, std::abs(normal.dot(s[i].ray)));
+        const double r = normal.dot(s[i].uv - mean) / c;
+        sse += r * r;
+        w[i] = 1.0 / (c * c);
+      }
+    }
+    return sse;
+  };
+  // The split: a coarse search over about 40 positions, then every position about the best.
+  const std::size_t step = std::max<std::size_t>(1, n / 40);
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t best_k = kMinSide;
+  for (std::size_t k = kMinSide; k + kMinSide <= n; k += step) {
+    const double e = lineSse(0, k) + lineSse(k, n);
+    if (e < best) {
+      best = e;
+      best_k = k;
+    }
+  }
+  const std::size_t lo_k = best_k > kMinSide + step ? best_k - step : kMinSide;
+  for (std::size_t k = lo_k; k <= best_k + step && k + kMinSide <= n; ++k) {
+    best = std::min(best, lineSse(0, k) + lineSse(k, n));
+  }
+  return std::sqrt(best / static_cast<double>(n));
+}
+
 /// RMS of |distance to the axis| - radius: the cylinder's residual in the same (orthogonal,
 /// cross-section) terms as cornerCrossSectionRms.
 double cylinderCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
@@ -668,6 +757,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   ARTISAN_THROW_UNLESS(params.min_cylinder_gain > 0 && params.max_corner_gain > 0,
                        "extraction: min_cylinder_gain and max_corner_gain must be > 0, got ",
                        params.min_cylinder_gain, ", ", params.max_corner_gain);
+  ARTISAN_THROW_UNLESS(params.max_corner_gain_along_rays > 0,
+                       "extraction: max_corner_gain_along_rays must be > 0, got ",
+                       params.max_corner_gain_along_rays);
   ARTISAN_THROW_UNLESS(
       params.fillet_max_angle_rad > 0 && params.fillet_max_angle_rad < std::numbers::pi / 2 &&
           params.fillet_tolerance_radii > 0 && params.min_fillet_links >= 1 &&
@@ -837,6 +929,24 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                      format(corner_rms) + " m vs cylinder rms " + format(arc_rms) +
                      " m across the axis, noise " + format(cmp_sigma_m) + " m (gain " +
                      format(corner_gain) + ")";
+      }
+    }
+    if (cyl.ok && params.corner_residuals_along_rays &&
+        params.refinement == CylinderRefinement::kAlongRay) {
+      // ... and the same rival along the rays, as the cylinder is judged.
+      const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
+      const double corner_rms = cornerRmsAlongRays(fit_pts, mesh.p_FS, cyl.cylinder);
+      const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
+      const double corner_gain = static_cast<double>(fit_pts.size()) *
+                                 (cyl.rms_m * cyl.rms_m - corner_rms * corner_rms) /
+                                 std::max(ref2, 1e-18);
+      if (std::isfinite(corner_rms) && corner_gain > params.max_corner_gain_along_rays) {
+        cyl.ok = false;
+        cyl.reason =
+            "two planes meeting at a corner explain the points better along the rays: "
+            "corner rms " +
+            format(corner_rms) + " m vs cylinder rms " + format(cyl.rms_m) + " m, noise " +
+            format(cmp_sigma_m) + " m (gain " + format(corner_gain) + ")";
       }
     }
     if (cyl.ok && use_raw) {

@@ -79,6 +79,22 @@ struct ExtractionParams {
   /// n (rms_arc^2 - rms_corner^2) / s^2, s = max(rms_corner, region noise), exceeds this.
   /// Range > 0. Default 30 (the same significance as min_cylinder_gain).
   double max_corner_gain = 30.0;
+  /// The corner rival measured along the rays (kAlongRay only), as the cylinder's own fit is:
+  /// each of the two planes (parallel to the cylinder's axis, split where the points ordered
+  /// by angle about the axis change face) is fitted along the rays, and the cylinder is
+  /// rejected when n (rms_cylinder^2 - rms_corner^2) / s^2, s = max(rms_corner, region noise),
+  /// exceeds max_corner_gain_along_rays, whether or not the cylinder's own RMS is above the
+  /// noise. The cross-section test above measures orthogonal residuals, which on a pipe's
+  /// flanks are below the range noise, so it never runs on a 10 cm square post seen nearly
+  /// face-on (one face and a grazing sliver of the next), which a r 5 cm cylinder fits within
+  /// the noise along the rays. Default false: measured (session 8, README "Opt-in
+  /// detectors") it takes out the testbed's posts that `--region-split` splits off, but also
+  /// thin pipes (4.8 cm pipe A and the 1" pipe D, 2-5 pixels across at 5.5 m), where two
+  /// lines fit the few columns as well as an arc (`artisan model --corner-along-rays`).
+  bool corner_residuals_along_rays = false;
+  /// Range > 0. Default 10: the testbed's posts gave 6-34, pipes B and C -5 to -154, pipe A
+  /// 0.4-69 (6 cm noise, 16 frames, seeds 1-12).
+  double max_corner_gain_along_rays = 10.0;
   /// A cylinder is the rounded edge of a flat face (a carton's or a box's edge smoothed by the
   /// sensor, a "fillet"), not a pipe, when a plane mesh-connected to its region along at least
   /// `min_fillet_links` links is parallel to its axis (normal within fillet_max_angle_rad of
