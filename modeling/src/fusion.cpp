@@ -276,6 +276,7 @@ ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
   view.primitives = result.primitives;
   view.sigma_m = result.sigma_m > 0 ? result.sigma_m : 0.01;
   view.support.resize(result.primitives.size());
+  view.image = averaged;
   // Region label -> primitive index.
   // A box's support is its faces' regions (findBoxes replaced those planes by the box).
   const auto regionsOf = [](const Primitive& p) {
@@ -356,6 +357,17 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
     for (std::size_t k = 0; k < views[v].primitives.size(); ++k) {
       refs.push_back({static_cast<int>(v), static_cast<int>(k), &views[v].primitives[k],
                       &views[v].support[k]});
+    }
+  }
+  // The views' images for the cross-view support of cylinders: all views must have one.
+  std::vector<ViewImage> images;
+  if (params.cross_view_support.enabled) {
+    for (const ViewModel& v : views) {
+      if (v.image.size() == 0) {
+        images.clear();
+        break;
+      }
+      images.push_back({&v.image, v.sigma_m > 0 ? v.sigma_m : 0.01});
     }
   }
   const int n = static_cast<int>(refs.size());
@@ -553,6 +565,42 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
     for (std::string& id : torus->joins) {
       const auto it = fused_id.find({view, id});
       if (it != fused_id.end()) id = it->second;
+    }
+  }
+  // Each fused cylinder refit on the pixels its model explains in every view (support.h),
+  // each pixel left to the cylinder that explains it best.
+  if (!images.empty()) {
+    std::vector<std::size_t> cylinders;
+    for (std::size_t i = 0; i < out.primitives.size(); ++i) {
+      if (std::holds_alternative<CylinderPrimitive>(out.primitives[i].primitive.shape))
+        cylinders.push_back(i);
+    }
+    std::vector<CylinderPrimitive> before;
+    for (std::size_t i : cylinders)
+      before.push_back(std::get<CylinderPrimitive>(out.primitives[i].primitive.shape));
+    for (std::size_t m = 0; m < cylinders.size(); ++m) {
+      FusedPrimitive& fused = out.primitives[cylinders[m]];
+      std::vector<CylinderPrimitive> others;
+      for (std::size_t o = 0; o < before.size(); ++o) {
+        if (o != m) others.push_back(before[o]);
+      }
+      const auto min_points =
+          static_cast<std::size_t>(params.cross_view_support.min_support_fraction *
+                                   static_cast<double>(fused.primitive.point_count));
+      MultiViewSupportFit across =
+          refineCylinderOnViews(before[m], images, others, min_points, params.cross_view_support);
+      if (!across.ok) {
+        out.notes.push_back(fused.primitive.id + ": refit on every view's pixels failed (" +
+                            across.reason + "); kept the members' refit");
+        continue;
+      }
+      CylinderPrimitive c = across.fit.cylinder;
+      c.radius_quadric_m = before[m].radius_quadric_m;
+      fused.primitive.shape = c;
+      fused.primitive.point_count = across.fit.point_count;
+      takeFitFigures(fused.primitive, across.fit.rms_m, across.fit.sigma_radius_m,
+                     across.fit.sigma_axis_rad, across.fit.sigma_position_m);
+      fused.points = std::move(across.points);
     }
   }
   return out;

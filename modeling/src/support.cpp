@@ -2,15 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numbers>
 #include <variant>
 
 #include "artisan/common/error.h"
 
 namespace artisan::modeling {
 
-std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
-                                                     const RangeImage& image, double sigma_m,
-                                                     const SupportRefinementParams& params) {
+namespace {
+
+void validate(const SupportRefinementParams& params) {
   ARTISAN_THROW_UNLESS(params.gate_sigma > 0, "support refinement: gate_sigma must be > 0, got ",
                        params.gate_sigma);
   ARTISAN_THROW_UNLESS(params.rounds >= 1, "support refinement: rounds must be >= 1, got ",
@@ -24,10 +26,91 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
   ARTISAN_THROW_UNLESS(params.max_radius_ratio > 1,
                        "support refinement: max_radius_ratio must be > 1, got ",
                        params.max_radius_ratio);
+}
+
+/// |measured - hit| along the point's ray for cylinder c; with `clip`, infinite where the ray
+/// misses c or meets it outside its extent.
+double alongRayResidual(const RayPoint& rp, const CylinderPrimitive& c, bool clip) {
+  const Eigen::Vector3d ray = rp.p_FP - rp.p_FS;
+  const double rho = ray.norm();
+  const Eigen::Vector3d u = ray / rho;
+  const Eigen::Vector3d a = c.axis_direction_F.normalized();
+  const double hit = alongRayHitRange(rp.p_FS, u, c.axis_point_F, a, c.radius_m);
+  if (clip) {
+    const Eigen::Vector3d uxa = u.cross(a);
+    const double ray_to_axis_m =
+        uxa.norm() < 1e-9 ? 0.0 : std::abs((rp.p_FS - c.axis_point_F).dot(uxa)) / uxa.norm();
+    const double t = (rp.p_FS + hit * u - c.axis_point_F).dot(a);
+    if (!std::isfinite(hit) || ray_to_axis_m > c.radius_m || t < c.extent_min_m ||
+        t > c.extent_max_m) {
+      return std::numeric_limits<double>::infinity();
+    }
+  }
+  return std::abs(rho - hit);
+}
+
+/// Whether a and b lie along one line and overlap along it: axes within 10 degrees, each
+/// middle within the larger radius of the other's axis, the extents overlapping. Such
+/// cylinders (pieces or duplicates of one pipe) claim the same pixels and are no rivals.
+bool coaxialOverlap(const CylinderPrimitive& a, const CylinderPrimitive& b) {
+  const Eigen::Vector3d da = a.axis_direction_F.normalized();
+  const Eigen::Vector3d db = b.axis_direction_F.normalized();
+  if (std::abs(da.dot(db)) < std::cos(10.0 * std::numbers::pi / 180.0)) return false;
+  const double r = std::max(a.radius_m, b.radius_m);
+  const auto offAxis = [](const Eigen::Vector3d& p, const Eigen::Vector3d& c,
+                          const Eigen::Vector3d& d) {
+    const Eigen::Vector3d q = p - c;
+    return (q - q.dot(d) * d).norm();
+  };
+  const Eigen::Vector3d ma = a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * da;
+  const Eigen::Vector3d mb = b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * db;
+  if (offAxis(ma, b.axis_point_F, db) > r || offAxis(mb, a.axis_point_F, da) > r) return false;
+  const double tb0 = (b.axis_point_F + b.extent_min_m * db - a.axis_point_F).dot(da);
+  const double tb1 = (b.axis_point_F + b.extent_max_m * db - a.axis_point_F).dot(da);
+  return std::max(tb0, tb1) >= a.extent_min_m && std::min(tb0, tb1) <= a.extent_max_m;
+}
+
+std::vector<CylinderPrimitive> rivalsOf(const CylinderPrimitive& model,
+                                        const std::vector<CylinderPrimitive>& others) {
+  std::vector<CylinderPrimitive> out;
+  for (const CylinderPrimitive& o : others) {
+    if (!coaxialOverlap(model, o)) out.push_back(o);
+  }
+  return out;
+}
+
+/// A pixel a rival explains better (its ray meets the rival within its extent, nearer to the
+/// measured range) is the rival's: the branch of a tee, the run it joins.
+void dropClaimedByOthers(CylinderSupport& support, const CylinderPrimitive& model,
+                         const std::vector<CylinderPrimitive>& rivals) {
+  if (rivals.empty()) return;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < support.points.size(); ++i) {
+    const double own = alongRayResidual(support.points[i], model, false);
+    bool theirs = false;
+    for (const CylinderPrimitive& o : rivals) {
+      if (alongRayResidual(support.points[i], o, true) < own) {
+        theirs = true;
+        break;
+      }
+    }
+    if (theirs) continue;
+    support.points[kept] = support.points[i];
+    support.pixels[kept] = support.pixels[i];
+    ++kept;
+  }
+  support.points.resize(kept);
+  support.pixels.resize(kept);
+}
+
+}  // namespace
+
+CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
+                                       const CylinderPrimitive& model, bool last_round,
+                                       const SupportRefinementParams& params) {
   ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
                        "support refinement: sigma_m must be > 0, got ", sigma_m);
-  std::vector<SupportRefinement> out;
-  if (!params.enabled) return out;
+  CylinderSupport out;
   const bool per_pixel = image.sigma_px.size() == image.size();
   const auto sigmaAt = [&](std::size_t i) {
     const double s = per_pixel ? static_cast<double>(image.sigma_px[i]) : sigma_m;
@@ -71,9 +154,66 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
     }
     return false;
   };
+  const Eigen::Vector3d a = model.axis_direction_F.normalized();
+  const double margin = params.extent_growth_radii * model.radius_m;
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (!image.valid(i)) continue;
+    const Eigen::Vector3d u = image.ray_F[i].cast<double>();
+    const double hit = alongRayHitRange(image.p_FS, u, model.axis_point_F, a, model.radius_m);
+    if (!std::isfinite(hit) || hit <= 0) continue;
+    const Eigen::Vector3d p_hit = image.p_FS + hit * u;
+    const Eigen::Vector3d d = p_hit - model.axis_point_F;
+    const double t = d.dot(a);
+    if (t < model.extent_min_m - margin || t > model.extent_max_m + margin) continue;
+    // Only rays that pass inside the silhouette band: whatever lies next to the pipe (the
+    // branch of a tee, a support, mixed returns) is seen by rays that graze or miss it,
+    // and such a ray, fitted, widens the pipe to meet it.
+    const Eigen::Vector3d uxa = u.cross(a);
+    if (uxa.norm() < 1e-9) continue;
+    const double ray_to_axis_m = std::abs((image.p_FS - model.axis_point_F).dot(uxa)) / uxa.norm();
+    // The last round, from the (by then uncontaminated) model, takes every ray that meets it
+    // or misses it by less than a footprint: the silhouette is where the radius is best
+    // seen, and a model too thin must feel the rays it misses (the fit's silhouette
+    // extension) as much as a model too wide feels those it meets.
+    // A pipe only a few footprints wide keeps its silhouette throughout: without it, what
+    // is left cannot tell its radius.
+    const double band_m = params.silhouette_band_px * hit * pitch_rad;
+    const bool last = last_round || model.radius_m < params.min_banded_radius_px * band_m;
+    if (ray_to_axis_m > model.radius_m + (last ? band_m : -band_m)) continue;
+    const double s = sigmaAt(i);
+    if (std::abs(image.range_m[i] - hit) > params.gate_sigma * s) continue;
+    if (occluderNext(i)) continue;
+    out.points.push_back({image.point_F(i), image.p_FS, s});
+    out.pixels.push_back(i);
+  }
+  return out;
+}
+
+std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
+                                                     const RangeImage& image, double sigma_m,
+                                                     const SupportRefinementParams& params) {
+  validate(params);
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "support refinement: sigma_m must be > 0, got ", sigma_m);
+  std::vector<SupportRefinement> out;
+  if (!params.enabled) return out;
+  // The cylinders as extracted, each one's rivals for pixels (dropClaimedByOthers).
+  std::vector<std::size_t> cylinder_index;
+  std::vector<CylinderPrimitive> extracted;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    if (const auto* c = std::get_if<CylinderPrimitive>(&primitives[k].shape)) {
+      cylinder_index.push_back(k);
+      extracted.push_back(*c);
+    }
+  }
   for (std::size_t k = 0; k < primitives.size(); ++k) {
     auto* cyl = std::get_if<CylinderPrimitive>(&primitives[k].shape);
     if (cyl == nullptr) continue;
+    std::vector<CylinderPrimitive> others;
+    for (std::size_t m = 0; m < extracted.size(); ++m) {
+      if (cylinder_index[m] != k) others.push_back(extracted[m]);
+    }
+    const std::vector<CylinderPrimitive> rivals = rivalsOf(*cyl, others);
     SupportRefinement report;
     report.primitive = k;
     report.region_points = primitives[k].point_count;
@@ -82,54 +222,21 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
     AlongRayCylinderFit best;
     std::size_t best_support = 0;
     for (int round = 0; round < params.rounds; ++round) {
-      const Eigen::Vector3d a = model.axis_direction_F.normalized();
-      const double margin = params.extent_growth_radii * model.radius_m;
-      std::vector<RayPoint> support;
-      std::vector<std::size_t> pixels;
-      for (std::size_t i = 0; i < image.size(); ++i) {
-        if (!image.valid(i)) continue;
-        const Eigen::Vector3d u = image.ray_F[i].cast<double>();
-        const double hit = alongRayHitRange(image.p_FS, u, model.axis_point_F, a, model.radius_m);
-        if (!std::isfinite(hit) || hit <= 0) continue;
-        const Eigen::Vector3d p_hit = image.p_FS + hit * u;
-        const Eigen::Vector3d d = p_hit - model.axis_point_F;
-        const double t = d.dot(a);
-        if (t < model.extent_min_m - margin || t > model.extent_max_m + margin) continue;
-        // Only rays that pass inside the silhouette band: whatever lies next to the pipe (the
-        // branch of a tee, a support, mixed returns) is seen by rays that graze or miss it,
-        // and such a ray, fitted, widens the pipe to meet it.
-        const Eigen::Vector3d uxa = u.cross(a);
-        if (uxa.norm() < 1e-9) continue;
-        const double ray_to_axis_m =
-            std::abs((image.p_FS - model.axis_point_F).dot(uxa)) / uxa.norm();
-        // The last round, from the (by then uncontaminated) model, takes every ray that meets it
-        // or misses it by less than a footprint: the silhouette is where the radius is best
-        // seen, and a model too thin must feel the rays it misses (the fit's silhouette
-        // extension) as much as a model too wide feels those it meets.
-        // A pipe only a few footprints wide keeps its silhouette throughout: without it, what
-        // is left cannot tell its radius.
-        const double band_m = params.silhouette_band_px * hit * pitch_rad;
-        const bool last =
-            round + 1 == params.rounds || model.radius_m < params.min_banded_radius_px * band_m;
-        if (ray_to_axis_m > model.radius_m + (last ? band_m : -band_m)) continue;
-        const double s = sigmaAt(i);
-        if (std::abs(image.range_m[i] - hit) > params.gate_sigma * s) continue;
-        if (occluderNext(i)) continue;
-        support.push_back({image.point_F(i), image.p_FS, s});
-        pixels.push_back(i);
-      }
-      if (static_cast<double>(support.size()) <
+      CylinderSupport support =
+          collectCylinderSupport(image, sigma_m, model, round + 1 == params.rounds, params);
+      if (params.leave_pixels_to_rivals) dropClaimedByOthers(support, model, rivals);
+      if (static_cast<double>(support.points.size()) <
           params.min_support_fraction * static_cast<double>(report.region_points)) {
         break;
       }
-      AlongRayCylinderFit fit = fitCylinderAlongRays(support, model, params.fit);
+      AlongRayCylinderFit fit = fitCylinderAlongRays(support.points, model, params.fit);
       if (!fit.ok) break;
       const double ratio = fit.cylinder.radius_m / report.radius_before_m;
       if (!(ratio <= params.max_radius_ratio && ratio * params.max_radius_ratio >= 1.0)) break;
       model = fit.cylinder;
       best = std::move(fit);
-      best_support = support.size();
-      report.pixels = std::move(pixels);
+      best_support = support.points.size();
+      report.pixels = std::move(support.pixels);
     }
     if (best.ok) {
       report.refit = true;
@@ -145,6 +252,50 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
       report.pixels.clear();
     }
     out.push_back(report);
+  }
+  return out;
+}
+
+MultiViewSupportFit refineCylinderOnViews(const CylinderPrimitive& start,
+                                          const std::vector<ViewImage>& views,
+                                          const std::vector<CylinderPrimitive>& others,
+                                          std::size_t min_points,
+                                          const SupportRefinementParams& params) {
+  validate(params);
+  MultiViewSupportFit out;
+  CylinderPrimitive model = start;
+  const std::vector<CylinderPrimitive> rivals = rivalsOf(start, others);
+  for (int round = 0; round < params.rounds; ++round) {
+    std::vector<RayPoint> points;
+    std::vector<std::size_t> per_view;
+    for (const ViewImage& v : views) {
+      ARTISAN_THROW_UNLESS(v.image != nullptr, "refineCylinderOnViews: a view without an image");
+      CylinderSupport s =
+          collectCylinderSupport(*v.image, v.sigma_m, model, round + 1 == params.rounds, params);
+      if (params.leave_pixels_to_rivals) dropClaimedByOthers(s, model, rivals);
+      per_view.push_back(s.points.size());
+      points.insert(points.end(), s.points.begin(), s.points.end());
+    }
+    if (points.size() < std::max<std::size_t>(min_points, 6)) {
+      out.reason =
+          "support of " + std::to_string(points.size()) + " points < " + std::to_string(min_points);
+      break;
+    }
+    AlongRayCylinderFit fit = fitCylinderAlongRays(points, model, params.fit);
+    if (!fit.ok) {
+      out.reason = fit.reason;
+      break;
+    }
+    const double ratio = fit.cylinder.radius_m / start.radius_m;
+    if (!(ratio <= params.max_radius_ratio && ratio * params.max_radius_ratio >= 1.0)) {
+      out.reason = "radius moved by more than " + std::to_string(params.max_radius_ratio) + "x";
+      break;
+    }
+    model = fit.cylinder;
+    out.fit = std::move(fit);
+    out.points = std::move(points);
+    out.points_per_view = std::move(per_view);
+    out.ok = true;
   }
   return out;
 }

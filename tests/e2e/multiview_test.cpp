@@ -120,10 +120,13 @@ TEST(MultiView, TestbedThreePosesBeatOne) {
   // Fusion must not be worse than the single view it includes.
   EXPECT_LE(three.mean_abs_radius_error_m, one.mean_abs_radius_error_m);
   // The targets (Table 1 case, 6 cm, 16 frames): one view <= 3 mm, three <= 2 mm.
-  // NOT MET yet (docs/accuracy.md): printed, not asserted, until the per-view segmentation
-  // stops leaking junction points into pipe B's support.
+  // Three views: met since each fused cylinder is refit on the pixels its model explains in
+  // every view (FusionParams::cross_view_support; 2.67 mm before, 1.30 mm after on this seed,
+  // 2.79 -> 0.99 mm over seeds 1-12), asserted. One view: pipe B -5.2 mm on this seed
+  // (docs/accuracy.md; 1.79 mm over the pipes found on seeds 1-12), printed, not asserted.
   constexpr double kOneViewTarget_m = 0.003;
   constexpr double kThreeViewTarget_m = 0.002;
+  EXPECT_LE(three.mean_abs_radius_error_m, kThreeViewTarget_m);
   std::printf("targets: one view %.2f <= %.2f mm %s; three views %.2f <= %.2f mm %s\n",
               one.mean_abs_radius_error_m * 1e3, kOneViewTarget_m * 1e3,
               one.mean_abs_radius_error_m <= kOneViewTarget_m ? "met" : "NOT MET",

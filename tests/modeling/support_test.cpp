@@ -124,6 +124,86 @@ TEST(SupportRefinement, ARefitThatLosesThePipeIsNotKept) {
   EXPECT_GE(r, 0.5 * kRadiusM);
 }
 
+RangeImage averagedTestbedFrom(const Eigen::Vector3d& eye, std::uint64_t seed) {
+  testing::Testbed tb = testing::makeTestbed(kPaperSigmaM);
+  tb.scanner.X_FS = testing::lookAt(eye, Eigen::Vector3d(5.0, 0.0, 0.0));
+  const auto frames = testing::scanFrames(tb.scene, tb.scanner, kFrames, seed);
+  return averageFrames(frames, resolveRoi({}, frames.front().width, frames.front().height), {});
+}
+
+// refineCylinderOnViews: pipe B, 12 mm too wide, measured on the pixels its model explains in
+// two views 35 degrees apart (the testbed's own and one from the left), against the refit on
+// the first view alone. Both views see it, and the two-view fit is the tighter.
+TEST(SupportRefinement, OnViewsMeasuresTheCylinderOnEveryViewThatSeesIt) {
+  constexpr int kSeeds = 4;
+  const double sigma_m = kPaperSigmaM / std::sqrt(kFrames);
+  double sum_abs = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RangeImage front = averagedTestbed(static_cast<std::uint64_t>(seed));
+    const RangeImage left =
+        averagedTestbedFrom(Eigen::Vector3d(0.8, -3.3, 0.3), static_cast<std::uint64_t>(seed + 10));
+    const CylinderPrimitive start = std::get<CylinderPrimitive>(biasedPipeB().shape);
+    const MultiViewSupportFit both = refineCylinderOnViews(
+        start, {{&front, sigma_m}, {&left, sigma_m}}, {}, 100, SupportRefinementParams{});
+    const MultiViewSupportFit one =
+        refineCylinderOnViews(start, {{&front, sigma_m}}, {}, 100, SupportRefinementParams{});
+    ASSERT_TRUE(both.ok) << both.reason;
+    ASSERT_TRUE(one.ok) << one.reason;
+    ASSERT_EQ(both.points_per_view.size(), 2u);
+    const double err = both.fit.cylinder.radius_m - testing::kRadiusB;
+    std::printf(
+        "seed %d: %zu + %zu px, radius %+.1f mm (sigma %.2f mm); front alone %+.1f mm "
+        "(sigma %.2f mm)\n",
+        seed, both.points_per_view[0], both.points_per_view[1], 1e3 * err,
+        1e3 * both.fit.sigma_radius_m, 1e3 * (one.fit.cylinder.radius_m - testing::kRadiusB),
+        1e3 * one.fit.sigma_radius_m);
+    EXPECT_GT(both.points_per_view[0], 300u);
+    EXPECT_GT(both.points_per_view[1], 300u);
+    EXPECT_EQ(both.points.size(), both.points_per_view[0] + both.points_per_view[1]);
+    EXPECT_LT(both.fit.sigma_radius_m, one.fit.sigma_radius_m);
+    EXPECT_LT(std::abs(err), 0.003) << "seed " << seed;
+    sum_abs += std::abs(err);
+  }
+  EXPECT_LT(sum_abs / kSeeds, 0.0015);
+}
+
+// A pixel that another cylinder explains better is left to it: pipe A's model, started 12 mm
+// too wide, meets the rays of B's top where A rises from it; with B as its rival those pixels
+// stay B's.
+TEST(SupportRefinement, APixelAnotherCylinderExplainsBetterIsLeftToIt) {
+  const RangeImage image = averagedTestbed(3);
+  const double sigma_m = kPaperSigmaM / std::sqrt(kFrames);
+  // A from the bottom of its extent into B's axis, as a view's fit leaves it.
+  const Primitive a = cylinderPrimitive(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(5.0, 0.4, 0.6),
+                                        testing::kRadiusA + 0.012, 0.6, 150);
+  const CylinderPrimitive b = std::get<CylinderPrimitive>(biasedPipeB().shape);
+  CylinderPrimitive b_true = b;
+  b_true.radius_m = testing::kRadiusB;
+  b_true.axis_point_F = Eigen::Vector3d(5.0, 0.0, 0.0);
+  const CylinderPrimitive start = std::get<CylinderPrimitive>(a.shape);
+  SupportRefinementParams no_rivals;
+  no_rivals.leave_pixels_to_rivals = false;
+  const MultiViewSupportFit alone =
+      refineCylinderOnViews(start, {{&image, sigma_m}}, {b_true}, 50, no_rivals);
+  const MultiViewSupportFit rivals =
+      refineCylinderOnViews(start, {{&image, sigma_m}}, {b_true}, 50, SupportRefinementParams{});
+  ASSERT_TRUE(alone.ok) << alone.reason;
+  ASSERT_TRUE(rivals.ok) << rivals.reason;
+  std::printf("pipe A: %zu px, radius %+.1f mm without B as a rival; %zu px, %+.1f mm with\n",
+              alone.points.size(), 1e3 * (alone.fit.cylinder.radius_m - testing::kRadiusA),
+              rivals.points.size(), 1e3 * (rivals.fit.cylinder.radius_m - testing::kRadiusA));
+  EXPECT_LT(rivals.points.size(), alone.points.size());
+  EXPECT_LT(std::abs(rivals.fit.cylinder.radius_m - testing::kRadiusA), 0.004);
+  // A cylinder along the same line is no rival (a duplicate or a piece of the same pipe).
+  CylinderPrimitive duplicate = start;
+  duplicate.radius_m = testing::kRadiusA;
+  const MultiViewSupportFit with_duplicate =
+      refineCylinderOnViews(start, {{&image, sigma_m}}, {duplicate}, 50, SupportRefinementParams{});
+  ASSERT_TRUE(with_duplicate.ok);
+  EXPECT_EQ(with_duplicate.points.size(), alone.points.size());
+  EXPECT_THROW(refineCylinderOnViews(start, {{nullptr, sigma_m}}, {}, 50, {}), Error);
+}
+
 TEST(SupportRefinement, BadParamsAreErrors) {
   const RangeImage image = averagedTestbed(1);
   std::vector<Primitive> prims{biasedPipeB()};

@@ -17,7 +17,12 @@
 /// Merged cylinders are refit by fitCylinderAlongRays on all their points, each with its own
 /// view's sensor origin and sigma (the multi-origin along-ray ML fit), started from the member
 /// with the most points, then trimmed (outlier_gate_sigma, trim_rounds); extents are recomputed
-/// from the kept points (the union). Merged planes are
+/// from the kept points (the union). Then every fused cylinder is measured on each view that
+/// sees it, not only on its members' points: refit on the pixels its model explains in every
+/// view's averaged image (refineCylinderOnViews, modeling/support.h; cross_view_support), each
+/// pixel left to the cylinder that explains it best, so a pipe one view found gets the pixels
+/// of the views whose segmentation merged it with a neighbour or missed it (the testbed from
+/// three poses, seeds 1-12: mean |radius error| 2.79 -> 0.99 mm). Merged planes are
 /// a least-squares plane through all points (range noise is unbiased for a plane) with the
 /// convex outline of all points. Spheres (centres and radii within SphereParams::merge_fraction)
 /// are refit on all their points along each point's own ray (fitSphereAlongRays), and so are
@@ -48,6 +53,7 @@
 #include "artisan/modeling/range_image.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/modeling/sphere.h"
+#include "artisan/modeling/support.h"
 #include "artisan/modeling/torus.h"
 #include "artisan/modeling/uncertainty.h"
 
@@ -60,6 +66,9 @@ struct ViewModel {
   std::vector<Primitive> primitives;
   std::vector<std::vector<RayPoint>> support;  ///< same size as primitives
   double sigma_m = 0.0;                        ///< range noise of the averaged image
+  /// The view's temporally averaged image (frame F), for the cross-view support of fused
+  /// cylinders; empty: this view gives only its primitives' own support.
+  RangeImage image;
 };
 
 /// The view of one reconstruction: supporting points of primitive k are the pixels of
@@ -85,6 +94,17 @@ struct FusionParams {
   double outlier_gate_sigma = 3.0;
   int trim_rounds = 3;  ///< >= 0; 0 = no trimming
   AlongRayFitParams fit;
+  /// Each fused cylinder is then refit on the pixels its model explains in every view that
+  /// has an image (refineCylinderOnViews, modeling/support.h), not only on its members' own
+  /// points: a pipe one view found is measured on the others too, where their segmentation
+  /// merged it with a neighbour or missed it. Kept when its support holds at least
+  /// min_support_fraction of the members' points and the radius stays within
+  /// max_radius_ratio; `enabled` false: members' points only.
+  SupportRefinementParams cross_view_support = [] {
+    SupportRefinementParams p;
+    p.extent_growth_radii = 0.0;
+    return p;
+  }();
   /// Spheres: one ball when centres and radii agree within spheres.merge_fraction of the
   /// smaller radius; a merged ball is refit (fitSphereAlongRays) with these params. The same
   /// fraction bounds the two radii of elbows (torus segments) that are one.

@@ -15,6 +15,7 @@
 /// rounds. A pixel whose ray meets the cylinder sees the cylinder unless something is in front
 /// of it, which the gate rejects.
 
+#include <string>
 #include <vector>
 
 #include "artisan/modeling/primitive.h"
@@ -47,6 +48,10 @@ struct SupportRefinementParams {
   /// (either way) has lost the pipe (its support a flat patch, its radius tens of metres) and
   /// is not kept. > 1. Default 2.
   double max_radius_ratio = 2.0;
+  /// A pixel that another cylinder (not one along the same line) explains better is left to
+  /// it: its ray meets that cylinder within its extent, nearer to the measured range. Near a
+  /// tee both the branch and the run meet the rays.
+  bool leave_pixels_to_rivals = true;
   AlongRayFitParams fit;
 };
 
@@ -61,6 +66,19 @@ struct SupportRefinement {
   std::vector<std::size_t> pixels;  ///< the support of the final refit (image pixel indices)
 };
 
+/// The pixels of one image that a cylinder model explains, by the rule above: the ray meets the
+/// model within its extent (grown by extent_growth_radii), passes inside the silhouette band
+/// (outside it too when `last_round` or the pipe is few footprints wide), its range is within
+/// gate_sigma of the hit range, and no clearly nearer neighbour mixes its return.
+struct CylinderSupport {
+  std::vector<std::size_t> pixels;  ///< image pixel indices
+  std::vector<RayPoint> points;     ///< the same pixels, with their origin and sigma
+};
+/// Throws artisan::Error on a non-positive sigma_m (the noise of pixels without sigma_px).
+CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
+                                       const CylinderPrimitive& model, bool last_round,
+                                       const SupportRefinementParams& params);
+
 /// Refits every cylinder of `primitives` in place on its model-chosen support in `image` (the
 /// temporally averaged range image the cylinders were extracted from; per-pixel sigma_px when
 /// set, else `sigma_m`). Planes and quadrics are left alone. Throws artisan::Error on invalid
@@ -68,5 +86,34 @@ struct SupportRefinement {
 std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
                                                      const RangeImage& image, double sigma_m,
                                                      const SupportRefinementParams& params);
+
+/// One view's averaged image (frame F) and its range noise, for refineCylinderOnViews.
+struct ViewImage {
+  const RangeImage* image = nullptr;
+  double sigma_m = 0.0;  ///< > 0: the noise of pixels without sigma_px
+};
+
+struct MultiViewSupportFit {
+  bool ok = false;
+  std::string reason;  ///< why not, when !ok
+  AlongRayCylinderFit fit;
+  std::vector<RayPoint> points;              ///< the final support, all views
+  std::vector<std::size_t> points_per_view;  ///< of the final support, in `views` order
+};
+
+/// The support refinement over several views: each round takes, from every view's image, the
+/// pixels the current model explains (collectCylinderSupport) and refits on all of them with
+/// each point's own origin and sigma (fitCylinderAlongRays). So a cylinder found in one view is
+/// measured on every view that sees it, also those whose segmentation merged it with a
+/// neighbour or missed it. With leave_pixels_to_rivals, a pixel that one of `others` (not
+/// along the same line as `start`) explains better is left out. The rounds stop when the support is
+/// below `min_points` (or 6), the fit fails, or the radius moves from `start`'s by more than
+/// max_radius_ratio; the result is the last round that passed, not ok (with the reason) when
+/// none did. Throws artisan::Error on invalid params or a view without an image.
+MultiViewSupportFit refineCylinderOnViews(const CylinderPrimitive& start,
+                                          const std::vector<ViewImage>& views,
+                                          const std::vector<CylinderPrimitive>& others,
+                                          std::size_t min_points,
+                                          const SupportRefinementParams& params);
 
 }  // namespace artisan::modeling
