@@ -100,33 +100,38 @@ double visibleArc(const std::vector<Eigen::Vector3d>& points, const CylinderMode
   return 2 * std::numbers::pi - max_gap;
 }
 
-/// RMS distance of the points, in the cross-section of `cyl` (the plane perpendicular to its
-/// axis), from the best pair of lines meeting along the ordering by angle about the axis: the
-/// cross-section of two planes meeting at a corner (a box's or an I-beam's edge), the rival of
-/// the cylinder's arc. NaN with fewer than 10 points.
-double cornerCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
-                             const CylinderPrimitive& cyl) {
-  constexpr std::size_t kMinSide = 5;
-  if (pts.size() < 2 * kMinSide) return std::numeric_limits<double>::quiet_NaN();
+struct CrossSectionSample {
+  double angle;         ///< about the axis
+  Eigen::Vector2d uv;   ///< in the cross-section, from the axis
+  Eigen::Vector2d ray;  ///< the unit ray from the origin, across the axis (zero without one)
+};
+
+/// The points in the cross-section of `cyl`, ordered by angle about its axis from the largest
+/// angular gap, so that the arc does not wrap; with `p_FS`, each with its ray's direction.
+std::vector<CrossSectionSample> crossSectionByAngle(const std::vector<Eigen::Vector3d>& pts,
+                                                    const CylinderPrimitive& cyl,
+                                                    const Eigen::Vector3d* p_FS) {
   const Eigen::Vector3d d = cyl.axis_direction_F;
   const Eigen::Vector3d e1 = perpendicular(d);
   const Eigen::Vector3d e2 = d.cross(e1);
-  struct Sample {
-    double angle;
-    Eigen::Vector2d uv;
-  };
-  std::vector<Sample> samples;
+  std::vector<CrossSectionSample> samples;
   samples.reserve(pts.size());
   for (const Eigen::Vector3d& p : pts) {
     const Eigen::Vector3d q = p - cyl.axis_point_F;
     const Eigen::Vector2d uv(q.dot(e1), q.dot(e2));
-    samples.push_back({std::atan2(uv.y(), uv.x()), uv});
+    Eigen::Vector2d ray = Eigen::Vector2d::Zero();
+    if (p_FS != nullptr) {
+      const Eigen::Vector3d u = (p - *p_FS).normalized();
+      ray = Eigen::Vector2d(u.dot(e1), u.dot(e2));
+    }
+    samples.push_back({std::atan2(uv.y(), uv.x()), uv, ray});
   }
-  // Order along the arc: start at the largest angular gap so that the arc does not wrap.
-  std::sort(samples.begin(), samples.end(),
-            [](const Sample& a, const Sample& b) { return a.angle < b.angle; });
+  if (samples.empty()) return samples;
+  std::sort(
+      samples.begin(), samples.end(),
+      [](const CrossSectionSample& a, const CrossSectionSample& b) { return a.angle < b.angle; });
   std::size_t start = 0;
-  double widest = 2 * 3.14159265358979323846 - (samples.back().angle - samples.front().angle);
+  double widest = 2 * std::numbers::pi - (samples.back().angle - samples.front().angle);
   for (std::size_t i = 1; i < samples.size(); ++i) {
     const double gap = samples[i].angle - samples[i - 1].angle;
     if (gap > widest) {
@@ -135,6 +140,18 @@ double cornerCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
     }
   }
   std::rotate(samples.begin(), samples.begin() + static_cast<std::ptrdiff_t>(start), samples.end());
+  return samples;
+}
+
+/// RMS distance of the points, in the cross-section of `cyl` (the plane perpendicular to its
+/// axis), from the best pair of lines meeting along the ordering by angle about the axis: the
+/// cross-section of two planes meeting at a corner (a box's or an I-beam's edge), the rival of
+/// the cylinder's arc. NaN with fewer than 10 points.
+double cornerCrossSectionRms(const std::vector<Eigen::Vector3d>& pts,
+                             const CylinderPrimitive& cyl) {
+  constexpr std::size_t kMinSide = 5;
+  if (pts.size() < 2 * kMinSide) return std::numeric_limits<double>::quiet_NaN();
+  const std::vector<CrossSectionSample> samples = crossSectionByAngle(pts, cyl, nullptr);
   // Prefix moments of the 2-D points: the line fit's residual of any run is the smaller
   // eigenvalue of its scatter matrix.
   const std::size_t n = samples.size();
@@ -172,33 +189,7 @@ double cornerRmsAlongRays(const std::vector<Eigen::Vector3d>& pts, const Eigen::
   constexpr double kMinCos = 0.1;  // as planeRmsAlongRays: a grazing ray's range says little
   const std::size_t n = pts.size();
   if (n < 2 * kMinSide) return std::numeric_limits<double>::quiet_NaN();
-  const Eigen::Vector3d d = cyl.axis_direction_F;
-  const Eigen::Vector3d e1 = perpendicular(d);
-  const Eigen::Vector3d e2 = d.cross(e1);
-  struct Sample {
-    double angle;
-    Eigen::Vector2d uv;
-    Eigen::Vector2d ray;  // the unit ray's component across the axis
-  };
-  std::vector<Sample> s;
-  s.reserve(n);
-  for (const Eigen::Vector3d& p : pts) {
-    const Eigen::Vector3d q = p - cyl.axis_point_F;
-    const Eigen::Vector3d u = (p - p_FS).normalized();
-    const Eigen::Vector2d uv(q.dot(e1), q.dot(e2));
-    s.push_back({std::atan2(uv.y(), uv.x()), uv, Eigen::Vector2d(u.dot(e1), u.dot(e2))});
-  }
-  std::sort(s.begin(), s.end(), [](const Sample& a, const Sample& b) { return a.angle < b.angle; });
-  // Start at the largest angular gap so that the arc does not wrap.
-  std::size_t start = 0;
-  double widest = 2 * std::numbers::pi - (s.back().angle - s.front().angle);
-  for (std::size_t i = 1; i < n; ++i) {
-    if (s[i].angle - s[i - 1].angle > widest) {
-      widest = s[i].angle - s[i - 1].angle;
-      start = i;
-    }
-  }
-  std::rotate(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(start), s.end());
+  const std::vector<CrossSectionSample> s = crossSectionByAngle(pts, cyl, &p_FS);
   // A plane parallel to the axis is a line in the cross-section; a point's residual along its
   // ray is its distance to the line over the cosine between the line's normal and the ray.
   std::vector<double> w(n);
