@@ -94,9 +94,14 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
     twin::WorldPrimitive wp;
     wp.primitive = f.primitive;
     wp.status = twin::Status::kCandidate;
-    std::set<int> seen;
-    for (const auto& [view, index] : f.members) {
-      if (!seen.insert(view).second) continue;
+    // The scans of every view the primitive was measured on: its members' views and, for a
+    // cylinder refit on every view's pixels, the views that gave it pixels.
+    std::set<int> views_used;
+    for (const auto& [view, index] : f.members) views_used.insert(view);
+    for (std::size_t v = 0; v < f.points_per_view.size(); ++v) {
+      if (f.points_per_view[v] > 0) views_used.insert(static_cast<int>(v));
+    }
+    for (int view : views_used) {
       const auto& files = view_files[static_cast<std::size_t>(view)];
       wp.source_scans.insert(wp.source_scans.end(), files.begin(), files.end());
     }

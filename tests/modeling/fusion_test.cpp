@@ -1,7 +1,8 @@
 // fuseViews on hand-made views: which cones, elbows and boxes of two views are one, and what the
 // merged primitive covers (an elbow: refit on both views' points; a box: each face at its
-// points). (Cylinders, planes and spheres from scanned views: tests/e2e/multiview_test,
-// FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
+// points), and a cylinder measured on a view that has no primitive for it (the synthetic
+// testbed, tests/modeling/testbed.h). (Cylinders, planes and spheres from scanned views:
+// tests/e2e/multiview_test, FuseViews.OneBallFromTwoPosesIsOneSphereRefitOnBoth.)
 #include "artisan/modeling/fusion.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 #include <variant>
 
 #include "artisan/common/error.h"
+#include "artisan/modeling/range_image.h"
+#include "testbed.h"
 
 namespace artisan::modeling {
 namespace {
@@ -261,6 +264,95 @@ TEST(FuseViews, OneBoxFromTwoPosesTakesEachFaceFromItsPoints) {
   EXPECT_NEAR(fused.size_m.z(), seen_a.size_m.z(), 1e-12);
   EXPECT_NEAR(fused.X_FB.translation().z() + 0.5 * fused.size_m.z(), centre.z() + 0.5 * size.z(),
               kFaceTol);
+}
+
+}  // namespace
+}  // namespace artisan::modeling
+
+namespace artisan::modeling {
+namespace {
+
+RangeImage averagedTestbedFrom(const Eigen::Isometry3d& X_FS, std::uint64_t seed) {
+  testing::Testbed tb = testing::makeTestbed(0.06);
+  tb.scanner.X_FS = X_FS;
+  const auto frames = testing::scanFrames(tb.scene, tb.scanner, 16, seed);
+  return averageFrames(frames, resolveRoi({}, frames.front().width, frames.front().height), {});
+}
+
+// A cylinder one view found is measured on the other view's pixels too, though that view has
+// no primitive for it (its segmentation merged the pipe with a neighbour, or missed it): the
+// synthetic testbed's pipe B, found 12 mm too wide from the front, its support those region
+// pixels; the left view gives only its image.
+TEST(FuseViews, ACylinderOneViewFoundIsMeasuredOnTheOtherViewsPixels) {
+  const Eigen::Isometry3d X_front =
+      testing::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  const Eigen::Isometry3d X_left =
+      testing::lookAt(Eigen::Vector3d(0.8, -3.3, 0.3), Eigen::Vector3d(5.0, 0.0, 0.0));
+  ViewModel front = view("front", X_front.translation());
+  ViewModel left = view("left", X_left.translation());
+  front.X_FS = X_front;
+  left.X_FS = X_left;
+  front.image = averagedTestbedFrom(X_front, 5);
+  left.image = averagedTestbedFrom(X_left, 6);
+  front.sigma_m = left.sigma_m = 0.015;
+  CylinderPrimitive b;
+  b.axis_direction_F = Eigen::Vector3d::UnitY();
+  b.axis_point_F = Eigen::Vector3d(5.012, 0.0, 0.0);
+  b.radius_m = testing::kRadiusB + 0.012;
+  b.extent_min_m = -1.3;
+  b.extent_max_m = 1.3;
+  // Its support: the front pixels within 3 cm of the biased model's surface.
+  Primitive p;
+  p.id = "cyl-1";
+  p.shape = b;
+  std::vector<RayPoint> pts;
+  for (std::size_t i = 0; i < front.image.size(); ++i) {
+    if (!front.image.valid(i)) continue;
+    const Eigen::Vector3d q = front.image.point_F(i) - b.axis_point_F;
+    const double off = (q - q.dot(b.axis_direction_F) * b.axis_direction_F).norm();
+    if (std::abs(off - b.radius_m) < 0.03 && std::abs(q.y()) < 1.3)
+      pts.push_back({front.image.point_F(i), front.image.p_FS, 0.015});
+  }
+  ASSERT_GT(pts.size(), 300u);
+  p.point_count = pts.size();
+  front.primitives.push_back(p);
+  front.support.push_back(pts);
+
+  const FusionResult with = fuseViews({front, left});
+  FusionParams members_only;
+  members_only.cross_view_support.enabled = false;
+  const FusionResult without = fuseViews({front, left}, members_only);
+  const auto cylinderOf = [](const FusionResult& r) -> const FusedPrimitive* {
+    for (const FusedPrimitive& f : r.primitives) {
+      if (std::holds_alternative<CylinderPrimitive>(f.primitive.shape)) return &f;
+    }
+    return nullptr;
+  };
+  const FusedPrimitive* c_with = cylinderOf(with);
+  const FusedPrimitive* c_without = cylinderOf(without);
+  ASSERT_NE(c_with, nullptr);
+  ASSERT_NE(c_without, nullptr);
+  const double err_with =
+      std::get<CylinderPrimitive>(c_with->primitive.shape).radius_m - testing::kRadiusB;
+  const double err_without =
+      std::get<CylinderPrimitive>(c_without->primitive.shape).radius_m - testing::kRadiusB;
+  ASSERT_EQ(c_with->points_per_view.size(), 2u);
+  std::printf(
+      "pipe B: members' points %+.1f mm (sigma %.2f mm); every view's pixels %+.1f mm "
+      "(sigma %.2f mm), %zu front + %zu left pixels\n",
+      1e3 * err_without, 1e3 * c_without->primitive.sigma_radius_m, 1e3 * err_with,
+      1e3 * c_with->primitive.sigma_radius_m, c_with->points_per_view[0],
+      c_with->points_per_view[1]);
+  EXPECT_GT(c_with->points_per_view[1], 300u);
+  EXPECT_TRUE(c_without->points_per_view.empty());
+  EXPECT_LT(std::abs(err_with), 0.002);
+  EXPECT_LT(c_with->primitive.sigma_radius_m, c_without->primitive.sigma_radius_m);
+  // A view without an image gives no pixels: the members' refit stands.
+  ViewModel no_image = left;
+  no_image.image = RangeImage{};
+  const FusedPrimitive* c_no_image = cylinderOf(fuseViews({front, no_image}));
+  ASSERT_NE(c_no_image, nullptr);
+  EXPECT_TRUE(c_no_image->points_per_view.empty());
 }
 
 }  // namespace

@@ -134,6 +134,10 @@ struct FusedPrimitive {
   /// The merged originals: (view index, primitive index in that view).
   std::vector<std::pair<int, int>> members;
   std::vector<RayPoint> points;  ///< all supporting points
+  /// A cylinder refit on every view's pixels (cross_view_support): how many of `points` came
+  /// from each view, in the views' order (a view need not hold a member to give pixels).
+  /// Empty otherwise.
+  std::vector<std::size_t> points_per_view;
 };
 
 struct FusionResult {
