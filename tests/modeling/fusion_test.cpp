@@ -350,7 +350,8 @@ TEST(FuseViews, ACylinderOneViewFoundIsMeasuredOnTheOtherViewsPixels) {
   // A view without an image gives no pixels: the members' refit stands.
   ViewModel no_image = left;
   no_image.image = RangeImage{};
-  const FusedPrimitive* c_no_image = cylinderOf(fuseViews({front, no_image}));
+  const FusionResult members_only_views = fuseViews({front, no_image});
+  const FusedPrimitive* c_no_image = cylinderOf(members_only_views);
   ASSERT_NE(c_no_image, nullptr);
   EXPECT_TRUE(c_no_image->points_per_view.empty());
 }
