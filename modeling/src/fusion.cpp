@@ -601,7 +601,7 @@ FusionResult fuseViews(const std::vector<ViewModel>& views, const FusionParams& 
       takeFitFigures(fused.primitive, across.fit.rms_m, across.fit.sigma_radius_m,
                      across.fit.sigma_axis_rad, across.fit.sigma_position_m);
       fused.points = std::move(across.points);
-      fused.points_per_view = std::move(across.points_per_view);
+      for (const auto& px : across.pixels) fused.points_per_view.push_back(px.size());
     }
   }
   return out;

@@ -213,43 +213,28 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
     for (std::size_t m = 0; m < extracted.size(); ++m) {
       if (cylinder_index[m] != k) others.push_back(extracted[m]);
     }
-    const std::vector<CylinderPrimitive> rivals = rivalsOf(*cyl, others);
     SupportRefinement report;
     report.primitive = k;
     report.region_points = primitives[k].point_count;
     report.radius_before_m = cyl->radius_m;
-    CylinderPrimitive model = *cyl;
-    AlongRayCylinderFit best;
-    std::size_t best_support = 0;
-    for (int round = 0; round < params.rounds; ++round) {
-      CylinderSupport support =
-          collectCylinderSupport(image, sigma_m, model, round + 1 == params.rounds, params);
-      if (params.leave_pixels_to_rivals) dropClaimedByOthers(support, model, rivals);
-      if (static_cast<double>(support.points.size()) <
-          params.min_support_fraction * static_cast<double>(report.region_points)) {
-        break;
-      }
-      AlongRayCylinderFit fit = fitCylinderAlongRays(support.points, model, params.fit);
-      if (!fit.ok) break;
-      const double ratio = fit.cylinder.radius_m / report.radius_before_m;
-      if (!(ratio <= params.max_radius_ratio && ratio * params.max_radius_ratio >= 1.0)) break;
-      model = fit.cylinder;
-      best = std::move(fit);
-      best_support = support.points.size();
-      report.pixels = std::move(support.pixels);
-    }
-    if (best.ok) {
+    // The support must hold min_support_fraction of the region's points (an integer count is
+    // below a fraction exactly when it is below its ceiling).
+    const auto min_points = static_cast<std::size_t>(
+        std::ceil(params.min_support_fraction * static_cast<double>(report.region_points)));
+    MultiViewSupportFit refit =
+        refineCylinderOnViews(*cyl, {{&image, sigma_m}}, others, min_points, params);
+    if (refit.ok) {
       report.refit = true;
-      report.support_points = best_support;
-      report.radius_after_m = best.cylinder.radius_m;
-      *cyl = best.cylinder;
-      primitives[k].fit_rms_m = best.rms_m;
-      primitives[k].sigma_radius_m = best.sigma_radius_m;
-      primitives[k].sigma_axis_rad = best.sigma_axis_rad;
-      primitives[k].sigma_position_m = best.sigma_position_m;
+      report.support_points = refit.points.size();
+      report.radius_after_m = refit.fit.cylinder.radius_m;
+      report.pixels = std::move(refit.pixels.front());
+      *cyl = refit.fit.cylinder;
+      primitives[k].fit_rms_m = refit.fit.rms_m;
+      primitives[k].sigma_radius_m = refit.fit.sigma_radius_m;
+      primitives[k].sigma_axis_rad = refit.fit.sigma_axis_rad;
+      primitives[k].sigma_position_m = refit.fit.sigma_position_m;
     } else {
       report.radius_after_m = cyl->radius_m;
-      report.pixels.clear();
     }
     out.push_back(report);
   }
@@ -267,14 +252,14 @@ MultiViewSupportFit refineCylinderOnViews(const CylinderPrimitive& start,
   const std::vector<CylinderPrimitive> rivals = rivalsOf(start, others);
   for (int round = 0; round < params.rounds; ++round) {
     std::vector<RayPoint> points;
-    std::vector<std::size_t> per_view;
+    std::vector<std::vector<std::size_t>> pixels;
     for (const ViewImage& v : views) {
       ARTISAN_THROW_UNLESS(v.image != nullptr, "refineCylinderOnViews: a view without an image");
       CylinderSupport s =
           collectCylinderSupport(*v.image, v.sigma_m, model, round + 1 == params.rounds, params);
       if (params.leave_pixels_to_rivals) dropClaimedByOthers(s, model, rivals);
-      per_view.push_back(s.points.size());
       points.insert(points.end(), s.points.begin(), s.points.end());
+      pixels.push_back(std::move(s.pixels));
     }
     if (points.size() < std::max<std::size_t>(min_points, 6)) {
       out.reason =
@@ -294,7 +279,7 @@ MultiViewSupportFit refineCylinderOnViews(const CylinderPrimitive& start,
     model = fit.cylinder;
     out.fit = std::move(fit);
     out.points = std::move(points);
-    out.points_per_view = std::move(per_view);
+    out.pixels = std::move(pixels);
     out.ok = true;
   }
   return out;

@@ -149,17 +149,17 @@ TEST(SupportRefinement, OnViewsMeasuresTheCylinderOnEveryViewThatSeesIt) {
         refineCylinderOnViews(start, {{&front, sigma_m}}, {}, 100, SupportRefinementParams{});
     ASSERT_TRUE(both.ok) << both.reason;
     ASSERT_TRUE(one.ok) << one.reason;
-    ASSERT_EQ(both.points_per_view.size(), 2u);
+    ASSERT_EQ(both.pixels.size(), 2u);
     const double err = both.fit.cylinder.radius_m - testing::kRadiusB;
     std::printf(
         "seed %d: %zu + %zu px, radius %+.1f mm (sigma %.2f mm); front alone %+.1f mm "
         "(sigma %.2f mm)\n",
-        seed, both.points_per_view[0], both.points_per_view[1], 1e3 * err,
+        seed, both.pixels[0].size(), both.pixels[1].size(), 1e3 * err,
         1e3 * both.fit.sigma_radius_m, 1e3 * (one.fit.cylinder.radius_m - testing::kRadiusB),
         1e3 * one.fit.sigma_radius_m);
-    EXPECT_GT(both.points_per_view[0], 300u);
-    EXPECT_GT(both.points_per_view[1], 300u);
-    EXPECT_EQ(both.points.size(), both.points_per_view[0] + both.points_per_view[1]);
+    EXPECT_GT(both.pixels[0].size(), 300u);
+    EXPECT_GT(both.pixels[1].size(), 300u);
+    EXPECT_EQ(both.points.size(), both.pixels[0].size() + both.pixels[1].size());
     EXPECT_LT(both.fit.sigma_radius_m, one.fit.sigma_radius_m);
     EXPECT_LT(std::abs(err), 0.003) << "seed " << seed;
     sum_abs += std::abs(err);

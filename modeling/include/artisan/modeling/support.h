@@ -97,8 +97,9 @@ struct MultiViewSupportFit {
   bool ok = false;
   std::string reason;  ///< why not, when !ok
   AlongRayCylinderFit fit;
-  std::vector<RayPoint> points;              ///< the final support, all views
-  std::vector<std::size_t> points_per_view;  ///< of the final support, in `views` order
+  std::vector<RayPoint> points;  ///< the final support, all views
+  /// The same support per view, in `views` order: image pixel indices.
+  std::vector<std::vector<std::size_t>> pixels;
 };
 
 /// The support refinement over several views: each round takes, from every view's image, the
