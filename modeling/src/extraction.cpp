@@ -900,17 +900,22 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                    " m vs plane rms " + format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) +
                    " m (gain " + format(gain) + ")";
     }
+    // The points the cylinder was fitted on, and how much better the corner rival explains
+    // them than the cylinder does (RMS of each), against the larger of the corner's RMS and
+    // the noise.
+    const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
+    const auto cornerGain = [&](double cylinder_rms, double corner_rms) {
+      const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
+      return static_cast<double>(fit_pts.size()) *
+             (cylinder_rms * cylinder_rms - corner_rms * corner_rms) / std::max(ref2, 1e-18);
+    };
     if (cyl.ok) {
       // A box's or an I-beam's edge seen obliquely (two planes at a corner, smoothed) passes
       // for an arc. The cylinder is rejected when the corner explains its points
       // significantly better, in the same cross-section terms and against the same noise.
-      const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
       const double corner_rms = cornerCrossSectionRms(fit_pts, cyl.cylinder);
       const double arc_rms = cylinderCrossSectionRms(fit_pts, cyl.cylinder);
-      const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
-      const double corner_gain = static_cast<double>(fit_pts.size()) *
-                                 (arc_rms * arc_rms - corner_rms * corner_rms) /
-                                 std::max(ref2, 1e-18);
+      const double corner_gain = cornerGain(arc_rms, corner_rms);
       // Only an arc that leaves structure (residuals above the noise) can lose to the corner:
       // where both fit within the noise, the corner's extra freedom has only fitted noise.
       if (std::isfinite(corner_rms) && arc_rms > cmp_sigma_m &&
@@ -925,12 +930,8 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     if (cyl.ok && params.corner_residuals_along_rays &&
         params.refinement == CylinderRefinement::kAlongRay) {
       // ... and the same rival along the rays, as the cylinder is judged.
-      const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
       const double corner_rms = cornerRmsAlongRays(fit_pts, mesh.p_FS, cyl.cylinder);
-      const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
-      const double corner_gain = static_cast<double>(fit_pts.size()) *
-                                 (cyl.rms_m * cyl.rms_m - corner_rms * corner_rms) /
-                                 std::max(ref2, 1e-18);
+      const double corner_gain = cornerGain(cyl.rms_m, corner_rms);
       if (std::isfinite(corner_rms) && corner_gain > params.max_corner_gain_along_rays) {
         cyl.ok = false;
         cyl.reason =
@@ -944,14 +945,13 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       // The paper's estimate comes from the segmented (smoothed) points it merged.
       cyl.cylinder.radius_quadric_m = quadricCylinder(pts, params).radius_m;
     }
-    const std::vector<Eigen::Vector3d>& cone_pts = use_raw ? raw_points[k] : pts;
     const double cone_sigma_m = use_raw ? region_raw_sigma_m : region_sigma_m;
     // A cone where the cylinder is accepted (a slight taper it still explains) or rejected
     // because it does not explain the points (a reducer's taper); kept only when the taper is
     // significant and physically meaningful (cone.h) and it beats the plane as a cylinder must.
     const auto tryCone = [&](const CylinderPrimitive& start) {
       ConeDecision cone =
-          classifyCone(cone_pts, mesh.p_FS, cone_sigma_m, cmp_sigma_m, start, params.cone);
+          classifyCone(fit_pts, mesh.p_FS, cone_sigma_m, cmp_sigma_m, start, params.cone);
       if (cone.ok && gainOver(cone.fit.rms_m) < params.min_cylinder_gain) {
         cone.ok = false;
         cone.reason = "a plane explains the points as well: cone rms " + format(cone.fit.rms_m) +
@@ -989,7 +989,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     out.rejected.push_back({label, "cylinder", cyl.reason, pts.size()});
     if (params.cone.enabled && cyl.reason.rfind("cylinder does not explain", 0) == 0) {
       const CylinderFitResult start =
-          relaxedCylinder(cone_pts, mesh.p_FS, cone_sigma_m, params, regionNormals(k));
+          relaxedCylinder(fit_pts, mesh.p_FS, cone_sigma_m, params, regionNormals(k));
       if (start.ok) {
         if (ConeDecision cone = tryCone(start.cylinder); cone.ok) {
           cone.primitive.id = "cone-" + std::to_string(++n_cones);
