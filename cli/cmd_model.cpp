@@ -29,13 +29,14 @@ struct ModelOptions {
   std::vector<std::string> scans;
   std::string roi;
   std::string debug_dir;
-  std::string segmentation;        ///< 16-bit PGM of the quadric region labels (label + 1)
+  std::string segmentation;        ///< 16-bit PGM of the model's region labels (label + 1)
   std::string unexplained_points;  ///< PLY of the returns no primitive explains
   std::string output;
   bool json = false;
   bool timings = false;
   bool refine_poses = false;
   bool no_tori = false;
+  bool no_plane_merge = false;
   bool no_cones = false;
   bool region_split = false;
   bool plane_along_rays = false;
@@ -101,6 +102,7 @@ void runModel(const ModelOptions& o) {
   }
   params.sigma_m = o.sigma_m;
   params.torus.enabled = !o.no_tori;
+  params.merge_coplanar_planes = !o.no_plane_merge;
   // Frames from several sensor poses are several views: each pose's frames are averaged and
   // modelled, then the views are fused into one world model (modeling/fusion.h).
   OutputGuard guard;  // a failure half-way (or Ctrl-C, --time-limit) leaves no partial outputs
@@ -152,13 +154,14 @@ void runModel(const ModelOptions& o) {
   twin::saveWorld(world, o.output);
 
   if (!o.segmentation.empty()) {
-    // Full image size, ROI offset applied: value = quadric region label + 1, 0 = no region.
+    // Full image size, ROI offset applied: value = the model's region label + 1
+    // (ModelResult::segment_labels), 0 = no region.
     const int width = frames.front().width;
     const int height = frames.front().height;
     std::vector<std::uint16_t> values(static_cast<std::size_t>(width) * height, 0);
     for (int r = 0; r < result.roi.rows; ++r) {
       for (int c = 0; c < result.roi.cols; ++c) {
-        const int label = result.quadric_labels[static_cast<std::size_t>(r) * result.roi.cols + c];
+        const int label = result.segment_labels[static_cast<std::size_t>(r) * result.roi.cols + c];
         if (label < 0) continue;
         ARTISAN_THROW_UNLESS(label < 65535, "--segmentation: region label ", label,
                              " does not fit a 16-bit PGM");
@@ -211,6 +214,12 @@ void runModel(const ModelOptions& o) {
     }
     for (const auto& m : result.split_cylinder_merges) {
       j["split_cylinder_merges"].push_back({{"id", m.kept_id}, {"pieces", m.absorbed_ids}});
+    }
+    for (const auto& m : result.coplanar_plane_merges) {
+      j["coplanar_plane_merges"].push_back({{"id", m.kept_id},
+                                            {"pieces", m.absorbed_ids},
+                                            {"gap_rays", m.gap_rays},
+                                            {"see_through_rays", m.see_through_rays}});
     }
     for (const auto& r : result.rejected) {
       j["rejected"].push_back({{"region", r.region},
@@ -282,6 +291,14 @@ void runModel(const ModelOptions& o) {
     std::printf("%s: one object split into %zu pieces (%s), merged into one\n", m.kept_id.c_str(),
                 m.absorbed_ids.size(), pieces.c_str());
   }
+  for (const auto& m : result.coplanar_plane_merges) {
+    std::string pieces;
+    for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
+    std::printf(
+        "%s: one surface split into %zu planes (%s), merged into one (%zu of %zu rays "
+        "between them see beyond it)\n",
+        m.kept_id.c_str(), m.absorbed_ids.size(), pieces.c_str(), m.see_through_rays, m.gap_rays);
+  }
   std::printf("%zu rejected candidate(s); %.0f ms (cpu %.0f ms); wrote %s\n",
               result.rejected.size(), total * 1e3, total_cpu * 1e3, o.output.c_str());
   if (!o.unexplained_points.empty()) {
@@ -308,13 +325,17 @@ void addModelCommand(CLI::App& app) {
   cmd->add_option("--debug-dir", options->debug_dir,
                   "Write a PNG per stage (smoothed range, mesh, planar and quadric regions)");
   cmd->add_option("--segmentation", options->segmentation,
-                  "Write the quadric region labels as a 16-bit PGM (label + 1, 0 = none; full "
-                  "image size) for artisan eval --segmentation");
+                  "Write the model's region labels as a 16-bit PGM (the quadric regions, with each "
+                  "pipe's region grown to the pixels its cylinder explains; label + 1, 0 = "
+                  "none; full image size) for artisan eval --segmentation");
   cmd->add_option("--unexplained-points", options->unexplained_points,
                   "Write the scan returns that no primitive explains as a PLY cloud, for "
                   "artisan plan --obstacle-points");
   cmd->add_flag("--json", options->json, "Print the result as JSON");
   cmd->add_flag("--timings", options->timings, "Print the CPU and wall time of each stage");
+  cmd->add_flag("--no-plane-merge", options->no_plane_merge,
+                "Keep the planes of one surface that something in front cut apart as separate "
+                "planes (for comparisons)");
   cmd->add_flag("--no-tori", options->no_tori,
                 "Do not look for pipe elbows (torus segments) at the cylinders' ends");
   cmd->add_flag("--refine-poses", options->refine_poses,

@@ -7,7 +7,9 @@
 #include <utility>
 #include <variant>
 
+#include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
+#include "artisan/modeling/moments.h"
 #include "union_find.h"
 
 namespace artisan::modeling {
@@ -245,6 +247,249 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
     new_index->resize(moved_to.size());
     for (std::size_t j = 0; j < moved_to.size(); ++j) (*new_index)[j] = moved_to[joined[j]];
   }
+  return merges;
+}
+
+void validate(const PlaneAssociationParams& p) {
+  ARTISAN_THROW_UNLESS(p.max_normal_angle_rad > 0 && p.max_normal_angle_rad <= std::numbers::pi / 2,
+                       "max_normal_angle_rad must be in (0, pi/2], got ", p.max_normal_angle_rad);
+  ARTISAN_THROW_UNLESS(p.max_error_increase_sigma2 > 0,
+                       "max_error_increase_sigma2 must be > 0, got ", p.max_error_increase_sigma2);
+  ARTISAN_THROW_UNLESS(p.max_see_through_fraction >= 0 && p.max_see_through_fraction < 1,
+                       "max_see_through_fraction must be in [0, 1), got ",
+                       p.max_see_through_fraction);
+  ARTISAN_THROW_UNLESS(p.min_incidence_cos >= 0 && p.min_incidence_cos < 1,
+                       "min_incidence_cos must be in [0, 1), got ", p.min_incidence_cos);
+}
+
+namespace {
+
+/// A group of coplanar plane pieces while merging: its pixels, their weighted moments
+/// (GridMesh::weight, relative to `origin` for conditioning), its own plane's fit error and
+/// the correlated-error allowance of its weight (GridMesh::wavinessAt, in m^2).
+struct PlaneGroup {
+  std::vector<std::size_t> pixels;
+  PlaneMoments moments;
+  double error_m2 = 0.0;
+  double excess_m2 = 0.0;
+};
+
+/// The plane (normal towards the sensor) and the convex hull of `pixels`' vertices in it.
+struct PlaneWithHull {
+  PlaneFit plane;
+  Eigen::Vector3d origin_F = Eigen::Vector3d::Zero();  ///< on the plane
+  Eigen::Vector3d u_F, v_F;                            ///< in-plane basis
+  std::vector<Eigen::Vector2d> hull;
+};
+
+PlaneWithHull planeWithHull(const GridMesh& mesh, const std::vector<std::size_t>& pixels) {
+  PlaneMoments pm;
+  const Eigen::Vector3d first = mesh.p_FP[pixels.front()];
+  for (std::size_t i : pixels) pm.add(mesh.p_FP[i] - first);
+  PlaneWithHull out;
+  out.plane = pm.fit();
+  const Eigen::Vector3d mean = pm.s / pm.w + first;
+  if (out.plane.normal_F.dot(mesh.p_FS - mean) < 0) out.plane.normal_F *= -1.0;
+  out.plane.offset_m = out.plane.normal_F.dot(mean);
+  const Eigen::Vector3d t =
+      std::abs(out.plane.normal_F.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  out.u_F = out.plane.normal_F.cross(t).normalized();
+  out.v_F = out.plane.normal_F.cross(out.u_F);
+  out.origin_F = mean - (out.plane.normal_F.dot(mean) - out.plane.offset_m) * out.plane.normal_F;
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(pixels.size());
+  for (std::size_t i : pixels) {
+    const Eigen::Vector3d d = mesh.p_FP[i] - out.origin_F;
+    uv.emplace_back(d.dot(out.u_F), d.dot(out.v_F));
+  }
+  out.hull = convexHull2d(std::move(uv));
+  return out;
+}
+
+/// Inside (or on) a counter-clockwise convex polygon of at least 3 vertices.
+bool insideConvex(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& q) {
+  for (std::size_t k = 0; k < hull.size(); ++k) {
+    const Eigen::Vector2d& a = hull[k];
+    const Eigen::Vector2d& b = hull[(k + 1) % hull.size()];
+    if ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x() < 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& primitives,
+                                                    std::vector<int>& quadric_labels,
+                                                    const GridMesh& mesh,
+                                                    const PlaneAssociationParams& params) {
+  validate(params);
+  ARTISAN_THROW_UNLESS(quadric_labels.size() == mesh.size(),
+                       "mergeCoplanarPlanes: ", quadric_labels.size(), " labels for a mesh of ",
+                       mesh.size(), " pixels");
+  std::vector<int> planes;  // indices of the planes in primitives
+  std::unordered_map<int, int> group_of_region;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (std::holds_alternative<PlanePrimitive>(primitives[j].shape) && primitives[j].region >= 0) {
+      group_of_region[primitives[j].region] = static_cast<int>(planes.size());
+      planes.push_back(static_cast<int>(j));
+    }
+  }
+  const int n = static_cast<int>(planes.size());
+  if (n < 2) return {};
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    if (mesh.vertex(i)) {
+      origin = mesh.p_FP[i];
+      break;
+    }
+  }
+  std::vector<PlaneGroup> groups(static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    if (!mesh.vertex(i)) continue;
+    const auto it = group_of_region.find(quadric_labels[i]);
+    if (it == group_of_region.end()) continue;
+    PlaneGroup& g = groups[it->second];
+    g.pixels.push_back(i);
+    const double w = mesh.weight(i);
+    g.moments.add(mesh.p_FP[i] - origin, w);
+    g.excess_m2 += w * mesh.wavinessAt(i);
+  }
+  for (PlaneGroup& g : groups) g.error_m2 = g.moments.fitError();
+  const double sigma2 = std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
+  // E_T of the union in the planar stage's units: sigma^2 plus the smaller piece's
+  // correlated-error allowance.
+  const auto errorIncrease = [&](const PlaneGroup& a, const PlaneGroup& b) {
+    const double e = (a.moments + b.moments).fitError() - a.error_m2 - b.error_m2;
+    const double unit = sigma2 + (a.moments.w < b.moments.w ? a.excess_m2 : b.excess_m2);
+    return e / unit;
+  };
+  std::vector<Eigen::Vector3d> normal(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a)
+    normal[a] = std::get<PlanePrimitive>(primitives[planes[a]].shape).normal_F;
+  struct Candidate {
+    double cost;
+    int a, b;
+  };
+  std::vector<Candidate> candidates;
+  const double cos_max = std::cos(params.max_normal_angle_rad);
+  for (int a = 0; a < n; ++a) {
+    for (int b = a + 1; b < n; ++b) {
+      if (normal[a].dot(normal[b]) < cos_max) continue;
+      const double cost = errorIncrease(groups[a], groups[b]);
+      if (cost <= params.max_error_increase_sigma2) candidates.push_back({cost, a, b});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    return x.cost < y.cost || (x.cost == y.cost && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+  });
+  // Ray directions of the pixels with a return, once.
+  std::vector<Eigen::Vector3d> ray(mesh.size(), Eigen::Vector3d::Constant(NAN));
+  std::vector<double> range(mesh.size(), 0.0);
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    if (!mesh.vertex(i)) continue;
+    range[i] = (mesh.p_FP[i] - mesh.p_FS).norm();
+    if (range[i] > 0) ray[i] = (mesh.p_FP[i] - mesh.p_FS) / range[i];
+  }
+  detail::UnionFind uf(n);
+  std::vector<int> group_label(mesh.size(), -1);  // group (root) per pixel of a plane piece
+  for (int a = 0; a < n; ++a) {
+    for (std::size_t i : groups[a].pixels) group_label[i] = a;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> judged(static_cast<std::size_t>(n), {0, 0});
+  for (const Candidate& c : candidates) {
+    const int ra = uf.find(c.a);
+    const int rb = uf.find(c.b);
+    if (ra == rb) continue;
+    PlaneGroup& ga = groups[ra];
+    PlaneGroup& gb = groups[rb];
+    if (errorIncrease(ga, gb) > params.max_error_increase_sigma2) continue;
+    std::vector<std::size_t> both = ga.pixels;
+    both.insert(both.end(), gb.pixels.begin(), gb.pixels.end());
+    const PlaneWithHull joined = planeWithHull(mesh, both);
+    if (joined.hull.size() < 3) continue;
+    const Eigen::Vector3d& nrm = joined.plane.normal_F;
+    const double sensor_height = nrm.dot(mesh.p_FS) - joined.plane.offset_m;  // > 0: in front
+    if (!(sensor_height > 0)) continue;
+    std::size_t rays = 0, beyond = 0;
+    for (std::size_t i = 0; i < mesh.size(); ++i) {
+      if (!(range[i] > 0)) continue;
+      const int gi = group_label[i];
+      if (gi >= 0 && (uf.find(gi) == ra || uf.find(gi) == rb)) continue;
+      const double cos_in = -nrm.dot(ray[i]);
+      if (cos_in < params.min_incidence_cos) continue;
+      const double t = sensor_height / cos_in;  // range to the plane along the ray
+      const Eigen::Vector3d d = mesh.p_FS + t * ray[i] - joined.origin_F;
+      if (!insideConvex(joined.hull, Eigen::Vector2d(d.dot(joined.u_F), d.dot(joined.v_F))))
+        continue;
+      ++rays;
+      if (range[i] > t + 3.0 * mesh.sigmaAt(i)) ++beyond;
+    }
+    if (static_cast<double>(beyond) > params.max_see_through_fraction * static_cast<double>(rays))
+      continue;
+    uf.parent[ra] = rb;
+    gb.pixels = std::move(both);
+    gb.moments += ga.moments;
+    gb.excess_m2 += ga.excess_m2;
+    gb.error_m2 = gb.moments.fitError();
+    judged[rb] = {judged[rb].first + judged[ra].first + rays,
+                  judged[rb].second + judged[ra].second + beyond};
+    ga = PlaneGroup{};
+  }
+
+  std::vector<std::vector<int>> members(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a) members[uf.find(a)].push_back(a);
+  std::vector<CoplanarPlaneMerge> merges;
+  std::vector<bool> drop(primitives.size(), false);
+  std::unordered_map<int, int> relabel;  // absorbed region -> kept region
+  std::vector<std::size_t> merge_of(primitives.size(), static_cast<std::size_t>(-1));
+  for (int root = 0; root < n; ++root) {
+    const std::vector<int>& g = members[root];
+    if (g.size() < 2) continue;
+    int keep = g.front();
+    for (int a : g) {
+      if (primitives[planes[a]].point_count > primitives[planes[keep]].point_count) keep = a;
+    }
+    Primitive& kept = primitives[planes[keep]];
+    CoplanarPlaneMerge merge;
+    merge.absorbed_ids.push_back(kept.id);
+    merge.gap_rays = judged[root].first;
+    merge.see_through_rays = judged[root].second;
+    for (int a : g) {
+      if (a == keep) continue;
+      merge.absorbed_ids.push_back(primitives[planes[a]].id);
+      relabel[primitives[planes[a]].region] = kept.region;
+      drop[planes[a]] = true;
+    }
+    const std::vector<std::size_t>& pixels = groups[root].pixels;
+    const PlaneWithHull fit = planeWithHull(mesh, pixels);
+    PlanePrimitive shape;
+    shape.normal_F = fit.plane.normal_F;
+    shape.offset_m = fit.plane.offset_m;
+    for (const Eigen::Vector2d& h : fit.hull)
+      shape.boundary_F.push_back(fit.origin_F + h.x() * fit.u_F + h.y() * fit.v_F);
+    kept.shape = std::move(shape);
+    kept.point_count = pixels.size();
+    kept.fit_rms_m = std::sqrt(fit.plane.sum_sq_m2 / static_cast<double>(pixels.size()));
+    merge_of[planes[keep]] = merges.size();
+    merges.push_back(std::move(merge));
+  }
+  if (merges.empty()) return merges;
+  for (int& label : quadric_labels) {
+    if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
+  }
+  std::size_t w = 0;
+  int next_plane = 0;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (drop[j]) continue;
+    if (std::holds_alternative<PlanePrimitive>(primitives[j].shape)) {
+      primitives[j].id = "pl-" + std::to_string(++next_plane);
+      if (merge_of[j] != static_cast<std::size_t>(-1))
+        merges[merge_of[j]].kept_id = primitives[j].id;
+    }
+    if (w != j) primitives[w] = std::move(primitives[j]);
+    ++w;
+  }
+  primitives.resize(w);
   return merges;
 }
 

@@ -173,6 +173,12 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   }
   out.primitives = std::move(extraction.primitives);
   findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);
+  out.timings.push_back(clock.lap("boxes"));
+  if (params.merge_coplanar_planes) {
+    out.coplanar_plane_merges =
+        mergeCoplanarPlanes(out.primitives, quadric.labels, out.mesh, params.coplanar_planes);
+    out.timings.push_back(clock.lap("plane merge"));
+  }
   if (params.merge_split_cylinders) {
     out.split_cylinder_merges = mergeSplitCylinders(out.primitives, quadric.labels,
                                                     params.split_cylinders, nullptr, &out.mesh);
@@ -208,6 +214,15 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
     out.timings.push_back(clock.lap("torus segments"));
   }
   out.rejected = std::move(extraction.rejected);
+  out.segment_labels = quadric.labels;
+  for (const SupportRefinement& s : out.support_refinements) {
+    if (!s.refit || s.primitive >= out.primitives.size()) continue;
+    const int region = out.primitives[s.primitive].region;
+    if (region < 0) continue;
+    for (const std::size_t i : s.pixels) {
+      if (i < out.segment_labels.size()) out.segment_labels[i] = region;
+    }
+  }
   out.planar_labels = std::move(planar.labels);
   out.quadric_labels = std::move(quadric.labels);
   return out;

@@ -1,4 +1,4 @@
-// Cylinders of one object: the association test and the merge of one view's pieces.
+// Cylinders and planes of one object: the association tests and the merges of one view's pieces.
 #include "artisan/modeling/association.h"
 
 #include <gtest/gtest.h>
@@ -182,6 +182,105 @@ TEST(SplitCylinders, PiecesFartherApartJoinOnlyWhereTheViewHidesTheGap) {
         << "the wall seen through the gap";
     EXPECT_EQ(prims.size(), 2u);
   }
+}
+
+// Planes: a wall 6 m away, cut in two by a vertical pipe 1 m in front of it; and two coplanar
+// panels 5 m away with a 0.6 m gap between them through which a wall 2 m farther shows.
+testing::SphericalScanner planeScanner() {
+  testing::SphericalScanner s;
+  s.width = s.height = 128;
+  s.fov_h_rad = s.fov_v_rad = 30 * 3.14159265358979323846 / 180;
+  s.sigma_m = 0.02;
+  s.X_FS = testing::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  return s;
+}
+
+std::vector<std::pair<const Primitive*, const PlanePrimitive*>> planesFacing(const ModelResult& r,
+                                                                             double offset_m) {
+  std::vector<std::pair<const Primitive*, const PlanePrimitive*>> out;
+  for (const Primitive& p : r.primitives) {
+    const auto* pl = std::get_if<PlanePrimitive>(&p.shape);
+    if (pl != nullptr && pl->normal_F.x() < -0.99 && std::abs(pl->offset_m - offset_m) < 0.05 &&
+        p.point_count >= 100) {
+      out.emplace_back(&p, pl);
+    }
+  }
+  return out;
+}
+
+TEST(CoplanarPlanes, WallBehindAPipeIsOnePlane) {
+  testing::Scene scene;
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(6, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 2.0, 2.0});
+  scene.cylinders.push_back({Eigen::Vector3d(5, 0, -2), Eigen::Vector3d::UnitZ(), 0.1, 4.0});
+  const auto frames = testing::scanFrames(scene, planeScanner(), 16, 41);
+  ReconstructionParams off;
+  off.merge_coplanar_planes = false;
+  const ModelResult split = reconstruct(frames, off);
+  const ModelResult merged = reconstruct(frames, {});
+  const auto pieces = planesFacing(split, -6.0);
+  const auto one = planesFacing(merged, -6.0);
+  std::printf("wall planes without the merge: %zu, with: %zu\n", pieces.size(), one.size());
+  ASSERT_GE(pieces.size(), 2u) << "the pipe must split the wall, or this tests nothing";
+  ASSERT_EQ(one.size(), 1u);
+  ASSERT_EQ(merged.coplanar_plane_merges.size(), 1u);
+  EXPECT_EQ(merged.coplanar_plane_merges[0].see_through_rays, 0u);
+  EXPECT_GT(merged.coplanar_plane_merges[0].gap_rays, 100u) << "the pipe's rays lie between";
+  std::size_t piece_points = 0;
+  for (const auto& pc : pieces) piece_points += pc.first->point_count;
+  EXPECT_EQ(one[0].first->point_count, piece_points);
+  // The plane targets: normal within 1 degree, offset within 1 cm.
+  EXPECT_LT(std::acos(std::min(1.0, -one[0].second->normal_F.x())), 3.14159265358979323846 / 180);
+  EXPECT_NEAR(one[0].second->offset_m, -6.0, 0.01);
+  // The outline spans both pieces: across the pipe, about the wall's visible width.
+  double y_min = 1e9, y_max = -1e9;
+  for (const Eigen::Vector3d& b : one[0].second->boundary_F) {
+    y_min = std::min(y_min, b.y());
+    y_max = std::max(y_max, b.y());
+  }
+  EXPECT_LT(y_min, -1.0);
+  EXPECT_GT(y_max, 1.0);
+  // Both pieces' pixels carry the merged plane's region.
+  const int region = one[0].first->region;
+  std::size_t labelled = 0;
+  for (int label : merged.quadric_labels) labelled += label == region ? 1 : 0;
+  EXPECT_EQ(labelled, piece_points);
+}
+
+TEST(CoplanarPlanes, PanelsWithAGapOntoAFartherWallStayTwo) {
+  testing::Scene scene;
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  scene.rectangles.push_back({Eigen::Vector3d(5, -0.8, 0), y, z, 0.5, 1.0});
+  scene.rectangles.push_back({Eigen::Vector3d(5, 0.8, 0), y, z, 0.5, 1.0});
+  scene.rectangles.push_back({Eigen::Vector3d(7, 0, 0), y, z, 3.0, 3.0});
+  const auto frames = testing::scanFrames(scene, planeScanner(), 16, 43);
+  const ModelResult r = reconstruct(frames, {});
+  const auto panels = planesFacing(r, -5.0);
+  EXPECT_EQ(panels.size(), 2u) << "the far wall seen between them";
+  EXPECT_TRUE(r.coplanar_plane_merges.empty());
+  // The same panels with a post standing in front of the gap: the view hides it, one surface.
+  scene.rectangles.push_back({Eigen::Vector3d(4, 0, 0), y, z, 0.3, 2.0});
+  const ModelResult hidden = reconstruct(testing::scanFrames(scene, planeScanner(), 16, 43), {});
+  EXPECT_EQ(planesFacing(hidden, -5.0).size(), 1u);
+}
+
+TEST(CoplanarPlanes, BadParamsThrowWithTheValue) {
+  std::vector<Primitive> prims;
+  std::vector<int> labels;
+  GridMesh mesh;
+  PlaneAssociationParams p;
+  p.max_see_through_fraction = 1.5;
+  try {
+    mergeCoplanarPlanes(prims, labels, mesh, p);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
+  }
+  p = {};
+  p.max_normal_angle_rad = 0;
+  EXPECT_THROW(mergeCoplanarPlanes(prims, labels, mesh, p), Error);
+  labels = {0, 1, 2};
+  EXPECT_THROW(mergeCoplanarPlanes(prims, labels, mesh, {}), Error) << "labels of another size";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Which fitted cylinders are one object, and merging the pieces one view split an object into.
+/// Which fitted cylinders (and planes) are one object, and merging the pieces one view split an
+/// object into.
 /// Segmentation cuts a pipe or a tank into several regions where something stands in front of
 /// it (a pipe across a tank, a support across a pipe) or where a nozzle breaks its surface; each
 /// region then gives its own cylinder, with the same axis and radius. Multi-view fusion
@@ -76,5 +77,51 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
                                                     const CylinderAssociationParams& params = {},
                                                     std::vector<std::size_t>* new_index = nullptr,
                                                     const GridMesh* mesh = nullptr);
+
+/// Two planes of one view are one surface (a wall that a pipe in front of it cuts in two, a
+/// floor on both sides of a tank) when all of these hold. The planar stage never compares them:
+/// region growing merges adjacent regions only, and what stands in front keeps them apart.
+struct PlaneAssociationParams {
+  /// Normals within this angle (both face the sensor). (0, pi/2].
+  double max_normal_angle_rad = 5.0 * std::numbers::pi / 180.0;
+  /// The plane through both pieces' points raises the least-squares error of the two pieces'
+  /// own planes by at most this many sigma^2: the planar stage's merge test
+  /// (PlanarSegmentationParams::merge_threshold_sigma2, the same units and correlated-error
+  /// allowance), which two patches of one plane pass at about 3 sigma^2. > 0. Default 16.
+  double max_error_increase_sigma2 = 16.0;
+  /// ... and the view hides what lies between them: of the pixels (of neither piece) whose rays
+  /// meet the joined plane inside the convex hull of both pieces' points, at most this fraction
+  /// measure a range beyond it by more than 3 sigma, as they would through a gap between two
+  /// separate surfaces. Pixels nearer (whatever stands in front) or on it are consistent with
+  /// it; pixels without a return are not counted. [0, 1).
+  double max_see_through_fraction = 0.05;
+  /// Rays meeting the plane at a cosine of incidence below this are not counted (near grazing
+  /// the hit range is hypersensitive to the fitted plane). [0, 1).
+  double min_incidence_cos = 0.2;
+};
+
+/// Throws artisan::Error when a parameter is out of range, naming it and its value.
+void validate(const PlaneAssociationParams& params);
+
+/// One merge of mergeCoplanarPlanes.
+struct CoplanarPlaneMerge {
+  std::string kept_id;                    ///< the id the merged plane has now
+  std::vector<std::string> absorbed_ids;  ///< the pieces' ids before the merge (kept first)
+  std::size_t gap_rays = 0;               ///< rays between the pieces that were judged
+  std::size_t see_through_rays = 0;       ///< ... of which measured beyond the plane
+};
+
+/// Merges the planes of one view that are one surface by the tests of PlaneAssociationParams,
+/// greedily, the smallest error increase first (a group's moments and hull are its members'
+/// union): each group becomes its largest member, refit (least squares, as extraction fits a
+/// plane) on all its points, its outline their convex hull; the other members are removed and
+/// their regions' pixels in `quadric_labels` relabelled to the kept member's region. Planes are
+/// renumbered pl-1..n in order. Other primitives are left alone. `mesh` is the view the
+/// primitives were extracted from. Throws artisan::Error on invalid params or labels that do
+/// not match the mesh.
+std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& primitives,
+                                                    std::vector<int>& quadric_labels,
+                                                    const GridMesh& mesh,
+                                                    const PlaneAssociationParams& params = {});
 
 }  // namespace artisan::modeling

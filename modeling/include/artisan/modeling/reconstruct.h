@@ -50,6 +50,11 @@ struct ReconstructionParams {
   /// again after it: pieces whose first fits differed can converge on the same object.
   bool merge_split_cylinders = true;
   CylinderAssociationParams split_cylinders;
+  /// One surface split into several planes by what stands in front of it (a wall behind a
+  /// pipe, a floor around a tank) is merged into one plane (mergeCoplanarPlanes), after the
+  /// boxes are assembled.
+  bool merge_coplanar_planes = true;
+  PlaneAssociationParams coplanar_planes;
   SupportRefinementParams support;
   BoxParams boxes;  ///< boxes from perpendicular planar faces, right after extraction
   /// Elbows (torus segments) between cylinders meeting at an angle, after support refinement.
@@ -70,6 +75,11 @@ struct ModelResult {
   PixelRect roi;
   std::vector<int> planar_labels;
   std::vector<int> quadric_labels;
+  /// The model's segmentation, what `artisan model --segmentation` writes: quadric_labels
+  /// (after the merges of pieces), with each refit cylinder's support pixels (the pixels its
+  /// model explains, SupportRefinement::pixels) given its region, so that a pipe's segment
+  /// is what its primitive explains, silhouette and facets included.
+  std::vector<int> segment_labels;
   double sigma_m = 0.0;           ///< noise of the averaged ranges (estimated or given)
   double sigma_smoothed_m = 0.0;  ///< noise after smoothing (the segmentation's unit)
   /// The noise estimate's range bands (empty when sigma was given).
@@ -85,6 +95,8 @@ struct ModelResult {
   std::vector<RegionSplit> region_splits;
   /// The cylinders merged from pieces of one object (empty when none or disabled).
   std::vector<SplitCylinderMerge> split_cylinder_merges;
+  /// The planes merged from pieces of one surface (empty when none or disabled).
+  std::vector<CoplanarPlaneMerge> coplanar_plane_merges;
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
   /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
