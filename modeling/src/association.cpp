@@ -255,6 +255,9 @@ void validate(const PlaneAssociationParams& p) {
                        "max_normal_angle_rad must be in (0, pi/2], got ", p.max_normal_angle_rad);
   ARTISAN_THROW_UNLESS(p.max_error_increase_sigma2 > 0,
                        "max_error_increase_sigma2 must be > 0, got ", p.max_error_increase_sigma2);
+  ARTISAN_THROW_UNLESS(p.max_mean_square_increase_sigma2 >= 0,
+                       "max_mean_square_increase_sigma2 must be >= 0, got ",
+                       p.max_mean_square_increase_sigma2);
   ARTISAN_THROW_UNLESS(p.max_see_through_fraction >= 0 && p.max_see_through_fraction < 1,
                        "max_see_through_fraction must be in [0, 1), got ",
                        p.max_see_through_fraction);
@@ -344,10 +347,18 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     }
   }
   std::vector<PlaneGroup> groups(static_cast<std::size_t>(n));
+  // Each piece's inliers: the pixels of its region within 3 vertex sigmas of its plane (mixed
+  // pixels at its silhouette, which a trimmed plane of extraction left out, would tilt its
+  // moments).
+  const double vertex_scale = mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0;
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     if (!mesh.vertex(i)) continue;
     const auto it = group_of_region.find(quadric_labels[i]);
     if (it == group_of_region.end()) continue;
+    const auto& plane = std::get<PlanePrimitive>(primitives[planes[it->second]].shape);
+    if (std::abs(plane.normal_F.dot(mesh.p_FP[i]) - plane.offset_m) >
+        3.0 * vertex_scale * mesh.sigmaAt(i))
+      continue;
     PlaneGroup& g = groups[it->second];
     g.pixels.push_back(i);
     const double w = mesh.weight(i);
@@ -363,6 +374,11 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     const double unit = sigma2 + (a.moments.w < b.moments.w ? a.excess_m2 : b.excess_m2);
     return e / unit;
   };
+  // Either test of PlaneAssociationParams.
+  const auto onePlane = [&](const PlaneGroup& a, const PlaneGroup& b, double e_sigma2) {
+    return e_sigma2 <= params.max_error_increase_sigma2 ||
+           e_sigma2 <= params.max_mean_square_increase_sigma2 * std::min(a.moments.w, b.moments.w);
+  };
   std::vector<Eigen::Vector3d> normal(static_cast<std::size_t>(n));
   for (int a = 0; a < n; ++a)
     normal[a] = std::get<PlanePrimitive>(primitives[planes[a]].shape).normal_F;
@@ -375,8 +391,9 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
   for (int a = 0; a < n; ++a) {
     for (int b = a + 1; b < n; ++b) {
       if (normal[a].dot(normal[b]) < cos_max) continue;
+      if (groups[a].pixels.size() < 3 || groups[b].pixels.size() < 3) continue;
       const double cost = errorIncrease(groups[a], groups[b]);
-      if (cost <= params.max_error_increase_sigma2) candidates.push_back({cost, a, b});
+      if (onePlane(groups[a], groups[b], cost)) candidates.push_back({cost, a, b});
     }
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
@@ -402,7 +419,7 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     if (ra == rb) continue;
     PlaneGroup& ga = groups[ra];
     PlaneGroup& gb = groups[rb];
-    if (errorIncrease(ga, gb) > params.max_error_increase_sigma2) continue;
+    if (!onePlane(ga, gb, errorIncrease(ga, gb))) continue;
     std::vector<std::size_t> both = ga.pixels;
     both.insert(both.end(), gb.pixels.begin(), gb.pixels.end());
     const PlaneWithHull joined = planeWithHull(mesh, both);

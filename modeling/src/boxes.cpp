@@ -10,6 +10,7 @@
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/moments.h"
+#include "trimmed_plane.h"
 
 namespace artisan::modeling {
 namespace {
@@ -233,57 +234,6 @@ BoxReport findBoxesCore(std::vector<Primitive>& primitives, const BoxParams& par
   return report;
 }
 
-/// A plane through region points that a trimmed fit explains (BoxParams), else nullopt.
-std::optional<PlanePrimitive> trimmedPlane(const std::vector<Eigen::Vector3d>& pts,
-                                           const Eigen::Vector3d& p_FS, double vertex_sigma_m,
-                                           const BoxParams& params) {
-  if (pts.size() < std::max<std::size_t>(params.min_face_points, 3)) return std::nullopt;
-  std::vector<bool> in(pts.size(), true);
-  PlaneFit fit;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  std::size_t kept = pts.size();
-  for (int round = 0; round < 3; ++round) {
-    PlaneMoments pm;
-    const Eigen::Vector3d first = pts.front();
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      if (in[i]) pm.add(pts[i] - first);
-    }
-    if (pm.w < 3) return std::nullopt;
-    fit = pm.fit();
-    mean = pm.s / pm.w + first;
-    kept = 0;
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      in[i] = std::abs(fit.normal_F.dot(pts[i] - mean)) <= 3.0 * vertex_sigma_m;
-      kept += in[i] ? 1 : 0;
-    }
-  }
-  if (static_cast<double>(kept) < params.min_inlier_fraction * static_cast<double>(pts.size())) {
-    return std::nullopt;
-  }
-  double ss = 0.0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (in[i]) ss += std::pow(fit.normal_F.dot(pts[i] - mean), 2);
-  }
-  if (std::sqrt(ss / static_cast<double>(std::max<std::size_t>(kept, 1))) >
-      params.max_face_rms_sigma * vertex_sigma_m) {
-    return std::nullopt;
-  }
-  PlanePrimitive plane;
-  plane.normal_F = fit.normal_F.dot(p_FS - mean) < 0 ? Eigen::Vector3d(-fit.normal_F)
-                                                     : Eigen::Vector3d(fit.normal_F);
-  plane.offset_m = plane.normal_F.dot(mean);
-  const Eigen::Vector3d e1 = plane.normal_F.unitOrthogonal();
-  const Eigen::Vector3d e2 = plane.normal_F.cross(e1);
-  std::vector<Eigen::Vector2d> uv;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (in[i]) uv.emplace_back((pts[i] - mean).dot(e1), (pts[i] - mean).dot(e2));
-  }
-  for (const auto& h : convexHull2d(std::move(uv)))
-    plane.boundary_F.push_back(mean + h.x() * e1 + h.y() * e2);
-  if (plane.boundary_F.size() < 3) return std::nullopt;
-  return plane;
-}
-
 }  // namespace
 
 BoxReport findBoxes(std::vector<Primitive>& primitives, const BoxParams& params, double sigma_m) {
@@ -323,8 +273,9 @@ BoxReport findBoxes(std::vector<Primitive>& primitives, const GridMesh& mesh,
     if (scale[k].empty()) continue;
     std::nth_element(scale[k].begin(), scale[k].begin() + scale[k].size() / 2, scale[k].end());
     const double vertex_sigma_m = scale[k][scale[k].size() / 2] * mesh.vertex_sigma_m;
-    if (auto plane = trimmedPlane(pts[k], mesh.p_FS, vertex_sigma_m, params)) {
-      extra.emplace_back(owner[k], std::move(*plane));
+    if (auto face = detail::trimmedPlane(pts[k], mesh.p_FS, vertex_sigma_m, params.min_face_points,
+                                         params.min_inlier_fraction, params.max_face_rms_sigma)) {
+      extra.emplace_back(owner[k], std::move(face->plane));
     }
   }
   return findBoxesCore(primitives, params, mesh.sigma_m, extra);

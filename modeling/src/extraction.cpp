@@ -15,6 +15,7 @@
 #include "artisan/common/error.h"
 #include "artisan/modeling/mesh.h"
 #include "small_util.h"
+#include "trimmed_plane.h"
 
 namespace artisan::modeling {
 
@@ -737,6 +738,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   ARTISAN_THROW_UNLESS(!use_raw || unsmoothed_sigma_m > 0,
                        "extraction: unsmoothed_sigma_m must be > 0, got ", unsmoothed_sigma_m);
   ARTISAN_THROW_UNLESS(params.min_plane_points >= 3, "extraction: min_plane_points must be >= 3");
+  ARTISAN_THROW_UNLESS(params.min_plane_inlier_fraction > 0,
+                       "extraction: min_plane_inlier_fraction must be > 0, got ",
+                       params.min_plane_inlier_fraction);
   ARTISAN_THROW_UNLESS(params.min_radius_m > 0 && params.max_radius_m > params.min_radius_m,
                        "extraction: need 0 < min_radius_m < max_radius_m, got ",
                        params.min_radius_m, ", ", params.max_radius_m);
@@ -1021,6 +1025,20 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     if (plane_rms <= params.max_plane_rms_sigma * region_vertex_sigma_m) {
       emitPlane();
       continue;
+    }
+    if (params.min_plane_inlier_fraction <= 1.0 && pts.size() >= params.min_plane_points) {
+      if (auto trimmed =
+              detail::trimmedPlane(pts, mesh.p_FS, region_vertex_sigma_m, params.min_plane_points,
+                                   params.min_plane_inlier_fraction, params.max_plane_rms_sigma)) {
+        Primitive prim;
+        prim.id = "pl-" + std::to_string(++n_planes);
+        prim.shape = std::move(trimmed->plane);
+        prim.fit_rms_m = trimmed->inlier_rms_m;
+        prim.point_count = trimmed->inliers;
+        prim.region = label;
+        out.primitives.push_back(std::move(prim));
+        continue;
+      }
     }
     if (pts.size() < params.min_plane_points) continue;
     const QuadricFit qf = fitQuadric(pts, params.normalization);

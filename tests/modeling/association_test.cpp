@@ -228,7 +228,9 @@ TEST(CoplanarPlanes, WallBehindAPipeIsOnePlane) {
   EXPECT_GT(merged.coplanar_plane_merges[0].gap_rays, 100u) << "the pipe's rays lie between";
   std::size_t piece_points = 0;
   for (const auto& pc : pieces) piece_points += pc.first->point_count;
-  EXPECT_EQ(one[0].first->point_count, piece_points);
+  // The merged plane counts the pieces' inliers (within 3 vertex sigmas of their planes).
+  EXPECT_LE(one[0].first->point_count, piece_points);
+  EXPECT_GE(one[0].first->point_count, 0.98 * piece_points);
   // The plane targets: normal within 1 degree, offset within 1 cm.
   EXPECT_LT(std::acos(std::min(1.0, -one[0].second->normal_F.x())), 3.14159265358979323846 / 180);
   EXPECT_NEAR(one[0].second->offset_m, -6.0, 0.01);

@@ -89,6 +89,13 @@ struct PlaneAssociationParams {
   /// (PlanarSegmentationParams::merge_threshold_sigma2, the same units and correlated-error
   /// allowance), which two patches of one plane pass at about 3 sigma^2. > 0. Default 16.
   double max_error_increase_sigma2 = 16.0;
+  /// ... or by at most this many sigma^2 per point of the smaller piece (its points' mean
+  /// square distance to the joined plane, above their own plane's): the pieces agree within
+  /// the noise in practice where the statistical test above, with thousands of points, sees a
+  /// millimetre's systematic difference (measured on the testbed at the paper's noise: a wall's
+  /// pieces 1.4 mm apart, E_T 187 sigma^2 over 2242 points). Default 0.25: (0.5 sigma)^2, so a
+  /// panel 2 cm in front of the wall at 1.5 cm noise (1.8 per point) stays apart. >= 0.
+  double max_mean_square_increase_sigma2 = 0.25;
   /// ... and the view hides what lies between them: of the pixels (of neither piece) whose rays
   /// meet the joined plane inside the convex hull of both pieces' points, at most this fraction
   /// measure a range beyond it by more than 3 sigma, as they would through a gap between two
@@ -113,7 +120,8 @@ struct CoplanarPlaneMerge {
 
 /// Merges the planes of one view that are one surface by the tests of PlaneAssociationParams,
 /// greedily, the smallest error increase first (a group's moments and hull are its members'
-/// union): each group becomes its largest member, refit (least squares, as extraction fits a
+/// union; each piece's moments are those of its region's pixels within 3 vertex sigmas of its
+/// plane): each group becomes its largest member, refit (least squares, as extraction fits a
 /// plane) on all its points, its outline their convex hull; the other members are removed and
 /// their regions' pixels in `quadric_labels` relabelled to the kept member's region. Planes are
 /// renumbered pl-1..n in order. Other primitives are left alone. `mesh` is the view the

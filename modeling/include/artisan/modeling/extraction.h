@@ -118,6 +118,16 @@ struct ExtractionParams {
   /// A non-flat region whose plane RMS is within this many vertex sigmas
   /// (GridMesh::vertex_sigma_m) is reported as a plane. > 0.
   double max_plane_rms_sigma = 2.0;
+  /// ... and so is one that a plane explains once its stray points are trimmed: at least this
+  /// fraction of its points within 3 vertex sigmas of the plane (three rounds of least squares
+  /// on the inliers), their RMS within max_plane_rms_sigma vertex sigmas; the plane, its outline,
+  /// point count and RMS are the inliers'. Mixed pixels along a pipe's silhouette and the
+  /// smoothing's bend at a depth edge had made such regions fail the untrimmed test, and they
+  /// were reported as unclassified quadrics: on the testbed at the paper's noise (seeds 1-12,
+  /// session 9) 20.9k points of wall in quadrics of up to 2357 points, some with a plane RMS
+  /// of 2.7 vertex sigmas whose inliers' RMS is within the noise. The box faces' test
+  /// (BoxParams::min_inlier_fraction). Range (0, 1]; above 1 turns it off.
+  double min_plane_inlier_fraction = 0.85;
   CylinderRefinement refinement = CylinderRefinement::kAlongRay;
   /// Huber threshold of the refinement, in sigma. > 0.
   double huber_sigma = 2.0;
