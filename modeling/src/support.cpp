@@ -23,6 +23,9 @@ void validate(const SupportRefinementParams& params) {
   ARTISAN_THROW_UNLESS(params.extent_growth_radii >= 0,
                        "support refinement: extent_growth_radii must be >= 0, got ",
                        params.extent_growth_radii);
+  ARTISAN_THROW_UNLESS(params.max_occluded_extension_m >= 0,
+                       "support refinement: max_occluded_extension_m must be >= 0, got ",
+                       params.max_occluded_extension_m);
   ARTISAN_THROW_UNLESS(params.max_radius_ratio > 1,
                        "support refinement: max_radius_ratio must be > 1, got ",
                        params.max_radius_ratio);
@@ -103,7 +106,114 @@ void dropClaimedByOthers(CylinderSupport& support, const CylinderPrimitive& mode
   support.pixels.resize(kept);
 }
 
+double imagePitchRad(const RangeImage& image) {
+  // The median angle between horizontal neighbours' rays, on a 16 x 16 sample.
+  std::vector<double> pitches;
+  for (int r = 0; r < image.height; r += std::max(1, image.height / 16)) {
+    for (int c = 0; c + 1 < image.width; c += std::max(1, image.width / 16)) {
+      const std::size_t i = image.index(r, c);
+      const Eigen::Vector3f& u0 = image.ray_F[i];
+      const Eigen::Vector3f& u1 = image.ray_F[i + 1];
+      if (u0.allFinite() && u1.allFinite()) {
+        pitches.push_back(std::acos(std::clamp(static_cast<double>(u0.dot(u1)), -1.0, 1.0)));
+      }
+    }
+  }
+  if (pitches.empty()) return 0.0;
+  std::nth_element(pitches.begin(), pitches.begin() + pitches.size() / 2, pitches.end());
+  return pitches[pitches.size() / 2];
+}
+
 }  // namespace
+
+std::pair<double, double> extentThroughOcclusions(const RangeImage& image, double sigma_m,
+                                                  const CylinderPrimitive& model,
+                                                  const std::vector<CompactBody>& bodies,
+                                                  const SupportRefinementParams& params) {
+  validate(params);
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "support refinement: sigma_m must be > 0, got ", sigma_m);
+  const std::pair<double, double> own{model.extent_min_m, model.extent_max_m};
+  const double reach = params.max_occluded_extension_m;
+  if (!(reach > 0) || !(model.radius_m > 0)) return own;
+  const Eigen::Vector3d a = model.axis_direction_F.normalized();
+  const Eigen::Vector3d w = image.p_FS - model.axis_point_F;
+  const Eigen::Vector3d w_perp = w - w.dot(a) * a;
+  const double c = w_perp.squaredNorm() - model.radius_m * model.radius_m;
+  if (c <= 0) return own;  // the sensor inside the cylinder
+  // Step length: a radius, or two footprints at the pipe's range if more.
+  const double step_m =
+      std::max(model.radius_m, 2.0 * imagePitchRad(image) * std::sqrt(w_perp.squaredNorm()));
+  const int steps = static_cast<int>(std::ceil(reach / step_m));
+  // Per step beyond each end: rays measuring the cylinder, something in front, beyond it; and
+  // the farthest axial position of a measured one.
+  struct Step {
+    int on = 0, front = 0, beyond = 0;
+    double farthest = 0.0;
+  };
+  std::vector<Step> below(static_cast<std::size_t>(steps)), above(below);
+  const bool per_pixel = image.sigma_px.size() == image.size();
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (!image.valid(i)) continue;
+    const Eigen::Vector3d u = image.ray_F[i].cast<double>();
+    const Eigen::Vector3d u_perp = u - u.dot(a) * a;
+    const double qa = u_perp.squaredNorm();
+    const double qb = 2.0 * u_perp.dot(w_perp);
+    const double disc = qb * qb - 4.0 * qa * c;
+    if (qa < 1e-12 || disc < 0) continue;
+    const double hit = (-qb - std::sqrt(disc)) / (2.0 * qa);
+    if (hit <= 0) continue;
+    const Eigen::Vector3d p = w + hit * u;  // from the axis point
+    const double t = p.dot(a);
+    const bool is_above = t > model.extent_max_m;
+    if (!is_above && t >= model.extent_min_m) continue;
+    const double out_m = is_above ? t - model.extent_max_m : model.extent_min_m - t;
+    const auto k = static_cast<std::size_t>(out_m / step_m);
+    if (k >= below.size()) continue;
+    const Eigen::Vector3d normal = (p - t * a) / model.radius_m;
+    if (-u.dot(normal) < 0.5) continue;
+    const double s = per_pixel && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0
+                         ? static_cast<double>(image.sigma_px[i])
+                         : sigma_m;
+    const double gate = params.gate_sigma * s;
+    const double range = image.range_m[i];
+    Step& st = is_above ? above[k] : below[k];
+    if (range > hit + gate) {
+      ++st.beyond;
+    } else if (range < hit - gate) {
+      ++st.front;
+    } else {
+      ++st.on;
+      st.farthest = std::max(st.farthest, out_m);
+    }
+  }
+  // A body on the axis: the steps from its near side on are closed.
+  std::vector<bool> body_below(below.size(), false), body_above(below.size(), false);
+  for (const CompactBody& b : bodies) {
+    const Eigen::Vector3d q = b.centre_F - model.axis_point_F;
+    const double t = q.dot(a);
+    if ((q - t * a).norm() > std::max(b.half_size_m, model.radius_m)) continue;
+    const bool is_above = t > model.extent_max_m;
+    if (!is_above && t >= model.extent_min_m) continue;
+    const double near_m =
+        std::max(0.0, (is_above ? t - model.extent_max_m : model.extent_min_m - t) - b.half_size_m);
+    const auto k = static_cast<std::size_t>(near_m / step_m);
+    if (k < below.size()) (is_above ? body_above : body_below)[k] = true;
+  }
+  const auto walk = [&](const std::vector<Step>& side, const std::vector<bool>& body) {
+    double reach_m = 0.0;
+    for (std::size_t k = 0; k < side.size(); ++k) {
+      const Step& st = side[k];
+      const int rays = st.on + st.front + st.beyond;
+      if (body[k] || rays == 0) break;
+      if (st.beyond >= 3 && 5 * st.beyond > rays) break;
+      if (st.on >= 3) reach_m = std::max(reach_m, st.farthest);
+    }
+    return reach_m;
+  };
+  return {model.extent_min_m - walk(below, body_below),
+          model.extent_max_m + walk(above, body_above)};
+}
 
 CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
                                        const CylinderPrimitive& model, bool last_round,
@@ -116,23 +226,7 @@ CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
     const double s = per_pixel ? static_cast<double>(image.sigma_px[i]) : sigma_m;
     return std::isfinite(s) && s > 0 ? s : sigma_m;
   };
-  // The angular pitch of the image: the median angle between horizontal neighbours' rays.
-  std::vector<double> pitches;
-  for (int r = 0; r < image.height; r += std::max(1, image.height / 16)) {
-    for (int c = 0; c + 1 < image.width; c += std::max(1, image.width / 16)) {
-      const std::size_t i = image.index(r, c);
-      const Eigen::Vector3f& u0 = image.ray_F[i];
-      const Eigen::Vector3f& u1 = image.ray_F[i + 1];
-      if (u0.allFinite() && u1.allFinite()) {
-        pitches.push_back(std::acos(std::clamp(static_cast<double>(u0.dot(u1)), -1.0, 1.0)));
-      }
-    }
-  }
-  double pitch_rad = 0.0;
-  if (!pitches.empty()) {
-    std::nth_element(pitches.begin(), pitches.begin() + pitches.size() / 2, pitches.end());
-    pitch_rad = pitches[pitches.size() / 2];
-  }
+  const double pitch_rad = imagePitchRad(image);
   // A pixel next to something clearly nearer (a depth jump beyond the smoothing's
   // same-surface test: 4 footprints plus the gate) has a footprint partly on that occluder: its
   // return is mixed towards it.
@@ -206,6 +300,17 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
       extracted.push_back(*c);
     }
   }
+  // What stops an extension: spheres, boxes and cones (inline bodies).
+  std::vector<CompactBody> bodies;
+  for (const Primitive& p : primitives) {
+    if (const auto body = compactBody(p.shape)) {
+      bodies.push_back(*body);
+    } else if (const auto* k = std::get_if<ConePrimitive>(&p.shape)) {
+      bodies.push_back(
+          {k->axis_point_F + 0.5 * (k->extent_min_m + k->extent_max_m) * k->axis_direction_F,
+           0.5 * std::min(k->radius_min_end_m, k->radius_max_end_m)});
+    }
+  }
   for (std::size_t k = 0; k < primitives.size(); ++k) {
     auto* cyl = std::get_if<CylinderPrimitive>(&primitives[k].shape);
     if (cyl == nullptr) continue;
@@ -223,11 +328,35 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
         std::ceil(params.min_support_fraction * static_cast<double>(report.region_points)));
     MultiViewSupportFit refit =
         refineCylinderOnViews(*cyl, {{&image, sigma_m}}, others, min_points, params);
+    std::vector<std::size_t> pixels;
+    if (refit.ok) pixels = std::move(refit.pixels.front());
+    if (refit.ok && params.max_occluded_extension_m > 0) {
+      // On through what hides it: the extent only (the fit is the one above), and the pixels
+      // the longer model explains. Only for a pipe whose depth relief (its radius) exceeds the
+      // gate: a thinner one's gate takes in the wall or floor beside it as its own surface.
+      std::vector<double> sigmas;
+      for (const RayPoint& q : refit.points) sigmas.push_back(q.sigma_m);
+      std::nth_element(sigmas.begin(), sigmas.begin() + sigmas.size() / 2, sigmas.end());
+      CylinderPrimitive& fitted = refit.fit.cylinder;
+      if (fitted.radius_m >= params.gate_sigma * sigmas[sigmas.size() / 2]) {
+        const auto [lo, hi] = extentThroughOcclusions(image, sigma_m, fitted, bodies, params);
+        if (lo < fitted.extent_min_m || hi > fitted.extent_max_m) {
+          fitted.extent_min_m = lo;
+          fitted.extent_max_m = hi;
+          SupportRefinementParams exact = params;
+          exact.extent_growth_radii = 0.0;
+          CylinderSupport longer = collectCylinderSupport(image, sigma_m, fitted, true, exact);
+          if (params.leave_pixels_to_rivals)
+            dropClaimedByOthers(longer, fitted, rivalsOf(fitted, others));
+          pixels = std::move(longer.pixels);
+        }
+      }
+    }
     if (refit.ok) {
       report.refit = true;
       report.support_points = refit.points.size();
       report.radius_after_m = refit.fit.cylinder.radius_m;
-      report.pixels = std::move(refit.pixels.front());
+      report.pixels = std::move(pixels);
       *cyl = refit.fit.cylinder;
       primitives[k].fit_rms_m = refit.fit.rms_m;
       primitives[k].sigma_radius_m = refit.fit.sigma_radius_m;

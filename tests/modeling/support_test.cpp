@@ -204,6 +204,52 @@ TEST(SupportRefinement, APixelAnotherCylinderExplainsBetterIsLeftToIt) {
   EXPECT_THROW(refineCylinderOnViews(start, {{nullptr, sigma_m}}, {}, 50, {}), Error);
 }
 
+// A pipe (r 13 cm, along y at 5.5 m) in front of a wall 1 m behind it, seen between two posts
+// 0.5 m in front of it at y = -0.5 and +0.5: segmentation gives the middle piece only. Its
+// extent is carried on behind the posts to the pipe's ends (-1.5 and +0.9 m), no farther (the
+// wall is seen beyond them), and not past a valve body on the axis.
+TEST(SupportRefinement, ExtentIsCarriedOnThroughWhatHidesThePipe) {
+  testing::Scene scene;
+  const Eigen::Vector3d y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  const double r = 0.13;
+  scene.cylinders.push_back({Eigen::Vector3d(5.5, -1.5, 0), y, r, 2.4});  // y from -1.5 to 0.9
+  scene.rectangles.push_back({Eigen::Vector3d(6.5, 0, 0), y, z, 3.0, 3.0});
+  scene.rectangles.push_back({Eigen::Vector3d(5.0, -0.5, 0), y, z, 0.08, 1.0});
+  scene.rectangles.push_back({Eigen::Vector3d(5.0, 0.5, 0), y, z, 0.08, 1.0});
+  testing::SphericalScanner scanner;
+  scanner.sigma_m = kPaperSigmaM;
+  scanner.X_FS = testing::lookAt(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0));
+  const auto frames = testing::scanFrames(scene, scanner, kFrames, 5);
+  const RangeImage image =
+      averageFrames(frames, resolveRoi({}, frames.front().width, frames.front().height), {});
+  const double sigma_m = kPaperSigmaM / 4;
+  CylinderPrimitive middle;
+  middle.axis_point_F = Eigen::Vector3d(5.5, 0, 0);
+  middle.axis_direction_F = y;
+  middle.radius_m = r;
+  middle.extent_min_m = -0.35;
+  middle.extent_max_m = 0.35;
+  const auto [lo, hi] = extentThroughOcclusions(image, sigma_m, middle, {}, {});
+  std::printf("extent carried on to [%.3f, %.3f] m (truth [-1.5, 0.9])\n", lo, hi);
+  // Within a step (a radius) of the true ends.
+  EXPECT_NEAR(lo, -1.5, r);
+  EXPECT_NEAR(hi, 0.9, r);
+  // Off: the model's own extent.
+  SupportRefinementParams off;
+  off.max_occluded_extension_m = 0;
+  const auto own = extentThroughOcclusions(image, sigma_m, middle, {}, off);
+  EXPECT_EQ(own.first, -0.35);
+  EXPECT_EQ(own.second, 0.35);
+  // A body on the axis at y = -1.0 (half size 0.2 m) stops the walk at its near side.
+  const auto stopped = extentThroughOcclusions(
+      image, sigma_m, middle, {CompactBody{Eigen::Vector3d(5.5, -1.0, 0), 0.2}}, {});
+  EXPECT_GT(stopped.first, -0.8 - 1e-9);
+  EXPECT_NEAR(stopped.second, 0.9, r);
+  off = {};
+  off.max_occluded_extension_m = -1;
+  EXPECT_THROW(extentThroughOcclusions(image, sigma_m, middle, {}, off), Error);
+}
+
 TEST(SupportRefinement, BadParamsAreErrors) {
   const RangeImage image = averagedTestbed(1);
   std::vector<Primitive> prims{biasedPipeB()};

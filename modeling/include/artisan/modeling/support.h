@@ -16,6 +16,7 @@
 /// of it, which the gate rejects.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "artisan/modeling/primitive.h"
@@ -52,6 +53,22 @@ struct SupportRefinementParams {
   /// it: its ray meets that cylinder within its extent, nearer to the measured range. Near a
   /// tee both the branch and the run meet the rays.
   bool leave_pixels_to_rivals = true;
+  /// One view (refineCylinderSupport): after the refit, the cylinder's extent is carried on
+  /// along its axis through what hides it, up to this far beyond either end (metres; 0 turns
+  /// it off); the fit itself is kept (refitting on the longer support, measured on 23
+  /// synthetic scans in session 9, moved pipe C by -1.4..+1.3 mm but thin pipes by up to 16
+  /// mm). Only pipes whose radius is at least gate_sigma of their noise are extended: a
+  /// thinner one's gate takes in the wall or floor beside it as its own surface. Walking out from
+  /// each end in steps of max(radius, 2 footprints) along the axis, over the rays that meet the
+  /// cylinder there (within 60 degrees of its normal): a step where the pixels measure it
+  /// (within the gate) moves the end on to the farthest of them; a step where they measure
+  /// something in front of it (a post, another pipe) is passed over; the walk stops at a step
+  /// where more than a fifth of the rays (3 or more) measure beyond it (the pipe is not there:
+  /// its true end, the wall behind), at a step no ray meets, and at a sphere, box or cone on
+  /// the axis (a valve body between two pipes). A pipe behind a support otherwise ends at the
+  /// support's shadow, and what lies beyond it is left to regions that segmented as planes or
+  /// unclassified quadrics. (Multi-view fusion fills occluded parts from the other views.)
+  double max_occluded_extension_m = 3.0;
   AlongRayFitParams fit;
 };
 
@@ -63,7 +80,9 @@ struct SupportRefinement {
   double radius_before_m = 0.0;
   double radius_after_m = 0.0;
   bool refit = false;  ///< false: kept as extracted (too little support, or the fit failed)
-  std::vector<std::size_t> pixels;  ///< the support of the final refit (image pixel indices)
+  /// The pixels the final model explains (image pixel indices): the refit's support, or with
+  /// an extension (max_occluded_extension_m) the longer model's.
+  std::vector<std::size_t> pixels;
 };
 
 /// The pixels of one image that a cylinder model explains, by the rule above: the ray meets the
@@ -81,11 +100,20 @@ CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
 
 /// Refits every cylinder of `primitives` in place on its model-chosen support in `image` (the
 /// temporally averaged range image the cylinders were extracted from; per-pixel sigma_px when
-/// set, else `sigma_m`). Planes and quadrics are left alone. Throws artisan::Error on invalid
-/// params or a non-positive sigma_m.
+/// set, else `sigma_m`), then carries each one's extent on through what hides it
+/// (max_occluded_extension_m) and refits it there. Planes and quadrics are left alone. Throws
+/// artisan::Error on invalid params or a non-positive sigma_m.
 std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
                                                      const RangeImage& image, double sigma_m,
                                                      const SupportRefinementParams& params);
+
+/// The extent of `model` carried on along its axis through what hides it in `image`, by the walk
+/// of SupportRefinementParams::max_occluded_extension_m; `bodies` (spheres, boxes, cones: their
+/// centres and half sizes) stop it. The model's own extent when nothing extends it.
+std::pair<double, double> extentThroughOcclusions(const RangeImage& image, double sigma_m,
+                                                  const CylinderPrimitive& model,
+                                                  const std::vector<CompactBody>& bodies,
+                                                  const SupportRefinementParams& params);
 
 /// One view's averaged image (frame F) and its range noise, for refineCylinderOnViews.
 struct ViewImage {
