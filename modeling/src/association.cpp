@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <utility>
@@ -275,6 +276,15 @@ struct PlaneGroup {
   PlaneMoments moments;
   double error_m2 = 0.0;
   double excess_m2 = 0.0;
+  /// The outline of its pixels (the convex hull's vertices in its plane), metres in F: the
+  /// outline of a union is the hull of its members' outlines.
+  std::vector<Eigen::Vector3d> outline_F;
+  /// The image rows and columns its pixels span (inclusive). Only the rays within the
+  /// bounding box (grown by 2 pixels) of both pieces' are judged: the image of the joined
+  /// outline lies within it on a pinhole grid, and on a spherical grid a wide outline bulges a
+  /// few pixels beyond it (a row of a plane is a curve there), whose rays go unjudged.
+  int row_min = std::numeric_limits<int>::max(), row_max = -1;
+  int col_min = std::numeric_limits<int>::max(), col_max = -1;
 };
 
 /// The plane (normal towards the sensor) and the convex hull of `pixels`' vertices in it.
@@ -285,14 +295,15 @@ struct PlaneWithHull {
   std::vector<Eigen::Vector2d> hull;
 };
 
-PlaneWithHull planeWithHull(const GridMesh& mesh, const std::vector<std::size_t>& pixels) {
-  PlaneMoments pm;
-  const Eigen::Vector3d first = mesh.p_FP[pixels.front()];
-  for (std::size_t i : pixels) pm.add(mesh.p_FP[i] - first);
+/// The plane of moments `pm` (of points relative to `origin`), oriented towards `p_FS`, and the
+/// convex hull of `points` projected on it.
+PlaneWithHull planeWithHull(const PlaneMoments& pm, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& p_FS,
+                            const std::vector<Eigen::Vector3d>& points) {
   PlaneWithHull out;
   out.plane = pm.fit();
-  const Eigen::Vector3d mean = pm.s / pm.w + first;
-  if (out.plane.normal_F.dot(mesh.p_FS - mean) < 0) out.plane.normal_F *= -1.0;
+  const Eigen::Vector3d mean = pm.s / pm.w + origin;
+  if (out.plane.normal_F.dot(p_FS - mean) < 0) out.plane.normal_F *= -1.0;
   out.plane.offset_m = out.plane.normal_F.dot(mean);
   const Eigen::Vector3d t =
       std::abs(out.plane.normal_F.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
@@ -300,12 +311,29 @@ PlaneWithHull planeWithHull(const GridMesh& mesh, const std::vector<std::size_t>
   out.v_F = out.plane.normal_F.cross(out.u_F);
   out.origin_F = mean - (out.plane.normal_F.dot(mean) - out.plane.offset_m) * out.plane.normal_F;
   std::vector<Eigen::Vector2d> uv;
-  uv.reserve(pixels.size());
-  for (std::size_t i : pixels) {
-    const Eigen::Vector3d d = mesh.p_FP[i] - out.origin_F;
+  uv.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d d = p - out.origin_F;
     uv.emplace_back(d.dot(out.u_F), d.dot(out.v_F));
   }
   out.hull = convexHull2d(std::move(uv));
+  return out;
+}
+
+/// The least-squares plane (unweighted, as extraction fits one) through `pixels`' vertices, and
+/// the hull of `outline_F` in it.
+PlaneWithHull planeWithHull(const GridMesh& mesh, const std::vector<std::size_t>& pixels,
+                            const std::vector<Eigen::Vector3d>& outline_F) {
+  PlaneMoments pm;
+  const Eigen::Vector3d first = mesh.p_FP[pixels.front()];
+  for (std::size_t i : pixels) pm.add(mesh.p_FP[i] - first);
+  return planeWithHull(pm, first, mesh.p_FS, outline_F);
+}
+
+std::vector<Eigen::Vector3d> outlineOf(const PlaneWithHull& p) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(p.hull.size());
+  for (const Eigen::Vector2d& h : p.hull) out.push_back(p.origin_F + h.x() * p.u_F + h.y() * p.v_F);
   return out;
 }
 
@@ -361,11 +389,21 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
       continue;
     PlaneGroup& g = groups[it->second];
     g.pixels.push_back(i);
+    const int row = static_cast<int>(i) / mesh.width, col = static_cast<int>(i) % mesh.width;
+    g.row_min = std::min(g.row_min, row);
+    g.row_max = std::max(g.row_max, row);
+    g.col_min = std::min(g.col_min, col);
+    g.col_max = std::max(g.col_max, col);
     const double w = mesh.weight(i);
     g.moments.add(mesh.p_FP[i] - origin, w);
     g.excess_m2 += w * mesh.wavinessAt(i);
   }
-  for (PlaneGroup& g : groups) g.error_m2 = g.moments.fitError();
+  for (int a = 0; a < n; ++a) {
+    PlaneGroup& g = groups[a];
+    g.error_m2 = g.moments.fitError();
+    // Its outline: extraction's (the hull of its points, or of a trimmed plane's inliers).
+    g.outline_F = std::get<PlanePrimitive>(primitives[planes[a]].shape).boundary_F;
+  }
   const double sigma2 = std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
   // E_T of the union in the planar stage's units: sigma^2 plus the smaller piece's
   // correlated-error allowance.
@@ -420,31 +458,44 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     PlaneGroup& ga = groups[ra];
     PlaneGroup& gb = groups[rb];
     if (!onePlane(ga, gb, errorIncrease(ga, gb))) continue;
-    std::vector<std::size_t> both = ga.pixels;
-    both.insert(both.end(), gb.pixels.begin(), gb.pixels.end());
-    const PlaneWithHull joined = planeWithHull(mesh, both);
+    std::vector<Eigen::Vector3d> outlines = ga.outline_F;
+    outlines.insert(outlines.end(), gb.outline_F.begin(), gb.outline_F.end());
+    const PlaneWithHull joined =
+        planeWithHull(ga.moments + gb.moments, origin, mesh.p_FS, outlines);
     if (joined.hull.size() < 3) continue;
     const Eigen::Vector3d& nrm = joined.plane.normal_F;
     const double sensor_height = nrm.dot(mesh.p_FS) - joined.plane.offset_m;  // > 0: in front
     if (!(sensor_height > 0)) continue;
     std::size_t rays = 0, beyond = 0;
-    for (std::size_t i = 0; i < mesh.size(); ++i) {
-      if (!(range[i] > 0)) continue;
-      const int gi = group_label[i];
-      if (gi >= 0 && (uf.find(gi) == ra || uf.find(gi) == rb)) continue;
-      const double cos_in = -nrm.dot(ray[i]);
-      if (cos_in < params.min_incidence_cos) continue;
-      const double t = sensor_height / cos_in;  // range to the plane along the ray
-      const Eigen::Vector3d d = mesh.p_FS + t * ray[i] - joined.origin_F;
-      if (!insideConvex(joined.hull, Eigen::Vector2d(d.dot(joined.u_F), d.dot(joined.v_F))))
-        continue;
-      ++rays;
-      if (range[i] > t + 3.0 * mesh.sigmaAt(i)) ++beyond;
+    const int r0 = std::max(0, std::min(ga.row_min, gb.row_min) - 2);
+    const int r1 = std::min(mesh.height - 1, std::max(ga.row_max, gb.row_max) + 2);
+    const int c0 = std::max(0, std::min(ga.col_min, gb.col_min) - 2);
+    const int c1 = std::min(mesh.width - 1, std::max(ga.col_max, gb.col_max) + 2);
+    for (int row = r0; row <= r1; ++row) {
+      for (int col = c0; col <= c1; ++col) {
+        const std::size_t i = mesh.index(row, col);
+        if (!(range[i] > 0)) continue;
+        const int gi = group_label[i];
+        if (gi >= 0 && (uf.find(gi) == ra || uf.find(gi) == rb)) continue;
+        const double cos_in = -nrm.dot(ray[i]);
+        if (cos_in < params.min_incidence_cos) continue;
+        const double t = sensor_height / cos_in;  // range to the plane along the ray
+        const Eigen::Vector3d d = mesh.p_FS + t * ray[i] - joined.origin_F;
+        if (!insideConvex(joined.hull, Eigen::Vector2d(d.dot(joined.u_F), d.dot(joined.v_F))))
+          continue;
+        ++rays;
+        if (range[i] > t + 3.0 * mesh.sigmaAt(i)) ++beyond;
+      }
     }
     if (static_cast<double>(beyond) > params.max_see_through_fraction * static_cast<double>(rays))
       continue;
     uf.parent[ra] = rb;
-    gb.pixels = std::move(both);
+    gb.pixels.insert(gb.pixels.end(), ga.pixels.begin(), ga.pixels.end());
+    gb.outline_F = outlineOf(joined);
+    gb.row_min = std::min(ga.row_min, gb.row_min);
+    gb.row_max = std::max(ga.row_max, gb.row_max);
+    gb.col_min = std::min(ga.col_min, gb.col_min);
+    gb.col_max = std::max(ga.col_max, gb.col_max);
     gb.moments += ga.moments;
     gb.excess_m2 += ga.excess_m2;
     gb.error_m2 = gb.moments.fitError();
@@ -478,7 +529,7 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
       drop[planes[a]] = true;
     }
     const std::vector<std::size_t>& pixels = groups[root].pixels;
-    const PlaneWithHull fit = planeWithHull(mesh, pixels);
+    const PlaneWithHull fit = planeWithHull(mesh, pixels, groups[root].outline_F);
     PlanePrimitive shape;
     shape.normal_F = fit.plane.normal_F;
     shape.offset_m = fit.plane.offset_m;
