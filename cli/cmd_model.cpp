@@ -215,6 +215,12 @@ void runModel(const ModelOptions& o) {
     for (const auto& m : result.split_cylinder_merges) {
       j["split_cylinder_merges"].push_back({{"id", m.kept_id}, {"pieces", m.absorbed_ids}});
     }
+    for (const auto& f : result.fragment_absorptions) {
+      j["plane_fragments"].push_back({{"plane", f.plane_id},
+                                      {"region", f.region},
+                                      {"removed_primitive", f.primitive_id},
+                                      {"pixels", f.pixels}});
+    }
     for (const auto& m : result.coplanar_plane_merges) {
       j["coplanar_plane_merges"].push_back({{"id", m.kept_id},
                                             {"pieces", m.absorbed_ids},
@@ -290,6 +296,17 @@ void runModel(const ModelOptions& o) {
     for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
     std::printf("%s: one object split into %zu pieces (%s), merged into one\n", m.kept_id.c_str(),
                 m.absorbed_ids.size(), pieces.c_str());
+  }
+  if (!result.fragment_absorptions.empty()) {
+    std::size_t pixels = 0, removed = 0;
+    for (const auto& f : result.fragment_absorptions) {
+      pixels += f.pixels;
+      removed += f.primitive_id.empty() ? 0 : 1;
+    }
+    std::printf(
+        "%zu pixels of %zu neighbouring regions lie on planes and joined them (%zu "
+        "fragments' primitives removed)\n",
+        pixels, result.fragment_absorptions.size(), removed);
   }
   for (const auto& m : result.coplanar_plane_merges) {
     std::string pieces;

@@ -561,4 +561,151 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
   return merges;
 }
 
+void validate(const FragmentParams& p) {
+  ARTISAN_THROW_UNLESS(p.gate_vertex_sigma > 0, "fragments: gate_vertex_sigma must be > 0, got ",
+                       p.gate_vertex_sigma);
+  ARTISAN_THROW_UNLESS(p.min_remaining_fraction >= 0 && p.min_remaining_fraction <= 1,
+                       "fragments: min_remaining_fraction must be in [0, 1], got ",
+                       p.min_remaining_fraction);
+}
+
+std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& primitives,
+                                                     std::vector<int>& quadric_labels,
+                                                     const GridMesh& mesh,
+                                                     const FragmentParams& params) {
+  validate(params);
+  ARTISAN_THROW_UNLESS(quadric_labels.size() == mesh.size(),
+                       "absorbPlaneFragments: ", quadric_labels.size(), " labels for a mesh of ",
+                       mesh.size(), " pixels");
+  std::vector<FragmentAbsorption> out;
+  int max_label = -1;
+  for (int label : quadric_labels) max_label = std::max(max_label, label);
+  if (max_label < 0) return out;
+  const auto n_labels = static_cast<std::size_t>(max_label) + 1;
+  // Region -> its primitive (-1: none); regions no plane may take pixels from.
+  std::vector<int> owner(n_labels, -1);
+  std::vector<char> protect(n_labels, 0);
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    const Primitive& p = primitives[j];
+    const bool soft = std::holds_alternative<PlanePrimitive>(p.shape) ||
+                      std::holds_alternative<QuadricPrimitive>(p.shape);
+    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_labels) {
+      owner[p.region] = static_cast<int>(j);
+      if (!soft) protect[p.region] = 1;
+    }
+    if (const auto* box = std::get_if<BoxPrimitive>(&p.shape)) {
+      for (int r : box->face_regions) {
+        if (r >= 0 && static_cast<std::size_t>(r) < n_labels) protect[r] = 1;
+      }
+    }
+  }
+  const double vertex_scale = mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0;
+  const auto planeOf = [&](int region) -> const PlanePrimitive* {
+    if (region < 0 || owner[region] < 0) return nullptr;
+    return std::get_if<PlanePrimitive>(&primitives[owner[region]].shape);
+  };
+  const auto distance = [&](const PlanePrimitive& pl, std::size_t i) {
+    return std::abs(pl.normal_F.dot(mesh.p_FP[i]) - pl.offset_m);
+  };
+  std::vector<std::size_t> size_before(n_labels, 0);
+  for (int label : quadric_labels) {
+    if (label >= 0) ++size_before[label];
+  }
+  // The planes, largest first: each grows from its region through mesh links into the pixels
+  // of other soft regions (or none) that lie on it, a pixel of another plane only where it
+  // lies nearer to this one.
+  std::vector<int> plane_regions;
+  for (std::size_t r = 0; r < n_labels; ++r) {
+    if (planeOf(static_cast<int>(r)) != nullptr) plane_regions.push_back(static_cast<int>(r));
+  }
+  std::sort(plane_regions.begin(), plane_regions.end(), [&](int x, int y) {
+    return size_before[x] > size_before[y] || (size_before[x] == size_before[y] && x < y);
+  });
+  std::vector<std::vector<Eigen::Vector3d>> taken(n_labels);
+  std::vector<std::unordered_map<int, std::size_t>> taken_from(n_labels);
+  std::vector<std::size_t> queue;
+  for (const int region : plane_regions) {
+    const PlanePrimitive& pl = *planeOf(region);
+    queue.clear();
+    for (std::size_t i = 0; i < mesh.size(); ++i) {
+      if (quadric_labels[i] == region) queue.push_back(i);
+    }
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const std::size_t i = queue[head];
+      const int r = static_cast<int>(i) / mesh.width, c = static_cast<int>(i) % mesh.width;
+      for (int k = 0; k < 8; ++k) {
+        if (!mesh.linked(i, k)) continue;
+        const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
+        const int b = quadric_labels[j];
+        if (b == region || (b >= 0 && protect[b])) continue;
+        const double gate = params.gate_vertex_sigma * vertex_scale * mesh.sigmaAt(j);
+        const double d = distance(pl, j);
+        if (d > gate) continue;
+        // Another plane keeps the pixels that lie on it (nearly coplanar neighbours would
+        // otherwise trade pixels on the noise).
+        if (const PlanePrimitive* other = planeOf(b);
+            other != nullptr && distance(*other, j) <= gate)
+          continue;
+        if (b >= 0) ++taken_from[region][b];
+        quadric_labels[j] = region;
+        taken[region].push_back(mesh.p_FP[j]);
+        queue.push_back(j);
+      }
+    }
+  }
+  // What each region has left; a soft primitive left with too little is removed.
+  std::vector<std::size_t> size_after(n_labels, 0);
+  for (int label : quadric_labels) {
+    if (label >= 0) ++size_after[label];
+  }
+  std::vector<char> removed(primitives.size(), 0);
+  for (std::size_t r = 0; r < n_labels; ++r) {
+    if (owner[r] < 0 || protect[r] || size_after[r] >= size_before[r]) continue;  // not shrunk
+    Primitive& p = primitives[owner[r]];
+    if (static_cast<double>(size_after[r]) <
+        params.min_remaining_fraction * static_cast<double>(size_before[r])) {
+      removed[owner[r]] = 1;
+    } else {
+      const std::size_t lost = size_before[r] - size_after[r];
+      p.point_count = p.point_count > lost ? p.point_count - lost : 0;
+    }
+  }
+  for (const int region : plane_regions) {
+    if (taken[region].empty()) continue;
+    Primitive& p = primitives[owner[region]];
+    p.point_count += taken[region].size();
+    auto& plane = std::get<PlanePrimitive>(p.shape);
+    std::vector<Eigen::Vector3d> points = plane.boundary_F;
+    points.insert(points.end(), taken[region].begin(), taken[region].end());
+    const Eigen::Vector3d t =
+        std::abs(plane.normal_F.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d u = plane.normal_F.cross(t).normalized();
+    const Eigen::Vector3d v = plane.normal_F.cross(u);
+    const Eigen::Vector3d o = plane.offset_m * plane.normal_F;
+    std::vector<Eigen::Vector2d> uv;
+    uv.reserve(points.size());
+    for (const Eigen::Vector3d& q : points) uv.emplace_back((q - o).dot(u), (q - o).dot(v));
+    plane.boundary_F.clear();
+    for (const Eigen::Vector2d& h : convexHull2d(std::move(uv)))
+      plane.boundary_F.push_back(o + h.x() * u + h.y() * v);
+    for (const auto& [from, count] : taken_from[region]) {
+      FragmentAbsorption report;
+      report.plane_id = p.id;
+      report.region = from;
+      if (owner[from] >= 0 && removed[owner[from]])
+        report.primitive_id = primitives[owner[from]].id;
+      report.pixels = count;
+      out.push_back(std::move(report));
+    }
+  }
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (removed[j]) continue;
+    if (w != j) primitives[w] = std::move(primitives[j]);
+    ++w;
+  }
+  primitives.resize(w);
+  return out;
+}
+
 }  // namespace artisan::modeling

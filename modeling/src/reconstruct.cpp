@@ -179,6 +179,11 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
         mergeCoplanarPlanes(out.primitives, quadric.labels, out.mesh, params.coplanar_planes);
     out.timings.push_back(clock.lap("plane merge"));
   }
+  if (params.absorb_plane_fragments) {
+    out.fragment_absorptions =
+        absorbPlaneFragments(out.primitives, quadric.labels, out.mesh, params.fragments);
+    out.timings.push_back(clock.lap("plane fragments"));
+  }
   if (params.merge_split_cylinders) {
     out.split_cylinder_merges = mergeSplitCylinders(out.primitives, quadric.labels,
                                                     params.split_cylinders, nullptr, &out.mesh);

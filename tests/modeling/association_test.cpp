@@ -266,6 +266,83 @@ TEST(CoplanarPlanes, PanelsWithAGapOntoAFartherWallStayTwo) {
   EXPECT_EQ(planesFacing(hidden, -5.0).size(), 1u);
 }
 
+// A wall 5 m away on a 40 x 30 grid: a strip of it segmented as a quadric of its own (with
+// one pixel 10 cm off the wall), and a patch 10 cm in front of it that is a cylinder's region.
+// The plane takes the strip's pixels back (not the one off it, not the cylinder's), the
+// strip's quadric is removed, the cylinder is left alone.
+TEST(PlaneFragments, PixelsOnAPlaneGoBackToIt) {
+  GridMesh mesh;
+  mesh.width = 40;
+  mesh.height = 30;
+  mesh.sigma_m = 0.01;
+  mesh.vertex_sigma_m = 0.005;
+  std::vector<int> labels;
+  const std::size_t off_wall = 20 * 40 + 12;  // row 20, column 12: in the strip
+  for (int row = 0; row < mesh.height; ++row) {
+    for (int col = 0; col < mesh.width; ++col) {
+      const double az = (col - 20) * 0.004, el = (row - 15) * 0.004;
+      const Eigen::Vector3d u(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                              std::sin(el));
+      const bool patch = col >= 30 && row >= 10 && row < 20;
+      const bool strip = col >= 10 && col < 14;
+      double x = 5.0;
+      if (patch) x = 4.9;
+      if (mesh.index(row, col) == off_wall) x = 4.9;
+      mesh.p_FP.push_back(x / u.x() * u);
+      labels.push_back(patch ? 2 : (strip ? 1 : 0));
+    }
+  }
+  mesh.links.assign(mesh.size(), 0);
+  for (int row = 0; row < mesh.height; ++row) {
+    for (int col = 0; col < mesh.width; ++col) {
+      for (int k = 0; k < 8; ++k) {
+        const int r = row + kMeshDr[k], c = col + kMeshDc[k];
+        if (r >= 0 && r < mesh.height && c >= 0 && c < mesh.width)
+          mesh.links[mesh.index(row, col)] |= static_cast<std::uint8_t>(1U << k);
+      }
+    }
+  }
+  PlanePrimitive wall;
+  wall.normal_F = -Eigen::Vector3d::UnitX();
+  wall.offset_m = -5.0;
+  std::size_t wall_pixels = 0, strip_pixels = 0;
+  for (int l : labels) {
+    wall_pixels += l == 0 ? 1 : 0;
+    strip_pixels += l == 1 ? 1 : 0;
+  }
+  std::vector<Primitive> prims(3);
+  prims[0].id = "pl-1";
+  prims[0].shape = wall;
+  prims[0].region = 0;
+  prims[0].point_count = wall_pixels;
+  prims[1].id = "quad-1";
+  prims[1].shape = QuadricPrimitive{};
+  prims[1].region = 1;
+  prims[1].point_count = strip_pixels;
+  prims[2] = cylinder("cyl-1", 2, Eigen::Vector3d(5.0, 0.05, 0), Eigen::Vector3d::UnitZ(), 0.1,
+                      -0.02, 0.02, 100);
+  const auto report = absorbPlaneFragments(prims, labels, mesh, {});
+  ASSERT_EQ(report.size(), 1u);
+  EXPECT_EQ(report[0].plane_id, "pl-1");
+  EXPECT_EQ(report[0].region, 1);
+  EXPECT_EQ(report[0].primitive_id, "quad-1");
+  EXPECT_EQ(report[0].pixels, strip_pixels - 1);
+  ASSERT_EQ(prims.size(), 2u) << "the strip's quadric is gone";
+  EXPECT_EQ(prims[0].id, "pl-1");
+  EXPECT_EQ(prims[0].point_count, wall_pixels + strip_pixels - 1);
+  EXPECT_EQ(prims[1].id, "cyl-1");
+  EXPECT_EQ(labels[off_wall], 1) << "the pixel off the wall keeps its label";
+  std::size_t cylinder_pixels = 0;
+  for (int l : labels) cylinder_pixels += l == 2 ? 1 : 0;
+  EXPECT_EQ(cylinder_pixels, 100u);
+  FragmentParams bad;
+  bad.gate_vertex_sigma = 0;
+  EXPECT_THROW(absorbPlaneFragments(prims, labels, mesh, bad), Error);
+  bad = {};
+  bad.min_remaining_fraction = 2;
+  EXPECT_THROW(absorbPlaneFragments(prims, labels, mesh, bad), Error);
+}
+
 TEST(CoplanarPlanes, BadParamsThrowWithTheValue) {
   std::vector<Primitive> prims;
   std::vector<int> labels;

@@ -132,4 +132,40 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
                                                     const GridMesh& mesh,
                                                     const PlaneAssociationParams& params = {});
 
+/// The pixels segmentation cut off a plane (strips along its edges, patches between the pipes
+/// in front of it, a few pixels merged into a neighbouring region) that lie on it are given
+/// back to it (absorbPlaneFragments).
+struct FragmentParams {
+  /// A pixel lies on the plane within this many vertex sigmas (GridMesh::vertex_sigma_m at the
+  /// pixel's noise). > 0. Default 3.
+  double gate_vertex_sigma = 3.0;
+  /// A plane or unclassified quadric left with less than this fraction of its region's pixels
+  /// is removed (its remaining pixels keep their label, explained by no primitive). [0, 1].
+  double min_remaining_fraction = 0.5;
+};
+
+/// Throws artisan::Error when a parameter is out of range, naming it and its value.
+void validate(const FragmentParams& params);
+
+/// The pixels one plane took from one region in absorbPlaneFragments.
+struct FragmentAbsorption {
+  std::string plane_id;      ///< the plane that took them
+  int region = -1;           ///< the region they came from (quadric label)
+  std::string primitive_id;  ///< that region's primitive when it was removed; "" otherwise
+  std::size_t pixels = 0;
+};
+
+/// Each plane of `primitives` (largest region first) grows from its region through the mesh's
+/// links into the pixels that lie on it (FragmentParams::gate_vertex_sigma): pixels of regions
+/// without a primitive or of unclassified quadrics, and of other planes where they do not lie
+/// on their own; never pixels of cylinders, cones, spheres, boxes or tori. Its fit is
+/// kept; its point count grows by the pixels taken and its outline becomes the hull of its
+/// outline and theirs. A plane or quadric left with under min_remaining_fraction of its pixels
+/// is removed, others lose the count. Planes are not renumbered. Throws artisan::Error on
+/// invalid params or labels that do not match the mesh.
+std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& primitives,
+                                                     std::vector<int>& quadric_labels,
+                                                     const GridMesh& mesh,
+                                                     const FragmentParams& params = {});
+
 }  // namespace artisan::modeling

@@ -55,6 +55,10 @@ struct ReconstructionParams {
   /// boxes are assembled.
   bool merge_coplanar_planes = true;
   PlaneAssociationParams coplanar_planes;
+  /// ... and the regions cut off a plane that lie on it (a strip along its edge, a patch
+  /// between pipes in front of it) are absorbed by it (absorbPlaneFragments), right after.
+  bool absorb_plane_fragments = true;
+  FragmentParams fragments;
   SupportRefinementParams support;
   BoxParams boxes;  ///< boxes from perpendicular planar faces, right after extraction
   /// Elbows (torus segments) between cylinders meeting at an angle, after support refinement.
@@ -97,6 +101,8 @@ struct ModelResult {
   std::vector<SplitCylinderMerge> split_cylinder_merges;
   /// The planes merged from pieces of one surface (empty when none or disabled).
   std::vector<CoplanarPlaneMerge> coplanar_plane_merges;
+  /// The fragments absorbed by planes (empty when none or disabled).
+  std::vector<FragmentAbsorption> fragment_absorptions;
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
   /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
