@@ -11,6 +11,7 @@
 #include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/moments.h"
+#include "artisan/modeling/uncertainty.h"
 #include "union_find.h"
 
 namespace artisan::modeling {
@@ -59,10 +60,6 @@ bool coaxial(const CylinderPrimitive& a, const CylinderPrimitive& b,
 bool gapHidden(const CylinderPrimitive& a, double radius_m, double lo, double hi,
                const GridMesh& mesh, const CylinderAssociationParams& p) {
   const Eigen::Vector3d& d = a.axis_direction_F;
-  const Eigen::Vector3d w = mesh.p_FS - a.axis_point_F;
-  const Eigen::Vector3d w_perp = w - w.dot(d) * d;
-  const double c = w_perp.squaredNorm() - radius_m * radius_m;
-  if (c <= 0) return false;  // the sensor inside the cylinder: no view of it
   std::size_t rays = 0, beyond = 0;
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     const Eigen::Vector3d& q = mesh.p_FP[i];
@@ -70,21 +67,14 @@ bool gapHidden(const CylinderPrimitive& a, double radius_m, double lo, double hi
     const double range = (q - mesh.p_FS).norm();
     if (!(range > 0)) continue;
     const Eigen::Vector3d u = (q - mesh.p_FS) / range;
-    const Eigen::Vector3d u_perp = u - u.dot(d) * d;
-    const double qa = u_perp.squaredNorm();
-    const double qb = 2.0 * u_perp.dot(w_perp);
-    const double disc = qb * qb - 4.0 * qa * c;
-    if (qa < 1e-12 || disc < 0) continue;
-    const double t = (-qb - std::sqrt(disc)) / (2.0 * qa);
-    if (t <= 0) continue;
-    const Eigen::Vector3d hit = w + t * u;  // from the axis point
-    const double s = hit.dot(d);
-    if (s <= lo || s >= hi) continue;
+    const auto hit = rayCylinderHit(mesh.p_FS, u, a.axis_point_F, d, radius_m);
+    if (!hit) continue;
+    if (hit->axial_m <= lo || hit->axial_m >= hi) continue;
     // Near the silhouette the hit range is hypersensitive to the fitted radius and axis (a
     // grazing ray past the real pipe sees what is behind it): only rays within 60 degrees of
     // the surface normal count.
-    const Eigen::Vector3d normal = (hit - s * d) / radius_m;
-    if (-u.dot(normal) < 0.5) continue;
+    if (-u.dot(hit->normal_F) < 0.5) continue;
+    const double t = hit->range_m;
     ++rays;
     if (range > t + 3.0 * mesh.sigmaAt(i)) ++beyond;
   }

@@ -156,22 +156,16 @@ std::pair<double, double> extentThroughOcclusions(const RangeImage& image, doubl
   for (std::size_t i = 0; i < image.size(); ++i) {
     if (!image.valid(i)) continue;
     const Eigen::Vector3d u = image.ray_F[i].cast<double>();
-    const Eigen::Vector3d u_perp = u - u.dot(a) * a;
-    const double qa = u_perp.squaredNorm();
-    const double qb = 2.0 * u_perp.dot(w_perp);
-    const double disc = qb * qb - 4.0 * qa * c;
-    if (qa < 1e-12 || disc < 0) continue;
-    const double hit = (-qb - std::sqrt(disc)) / (2.0 * qa);
-    if (hit <= 0) continue;
-    const Eigen::Vector3d p = w + hit * u;  // from the axis point
-    const double t = p.dot(a);
+    const auto on = rayCylinderHit(image.p_FS, u, model.axis_point_F, a, model.radius_m);
+    if (!on) continue;
+    const double hit = on->range_m;
+    const double t = on->axial_m;
     const bool is_above = t > model.extent_max_m;
     if (!is_above && t >= model.extent_min_m) continue;
     const double out_m = is_above ? t - model.extent_max_m : model.extent_min_m - t;
     const auto k = static_cast<std::size_t>(out_m / step_m);
     if (k >= below.size()) continue;
-    const Eigen::Vector3d normal = (p - t * a) / model.radius_m;
-    if (-u.dot(normal) < 0.5) continue;
+    if (-u.dot(on->normal_F) < 0.5) continue;
     const double s = per_pixel && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0
                          ? static_cast<double>(image.sigma_px[i])
                          : sigma_m;

@@ -83,6 +83,28 @@ double alongRayHitRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
   return disc >= 0.0 ? t_closest - root : t_closest + root;
 }
 
+std::optional<RayCylinderHit> rayCylinderHit(const Eigen::Vector3d& origin,
+                                             const Eigen::Vector3d& u,
+                                             const Eigen::Vector3d& axis_point,
+                                             const Eigen::Vector3d& axis, double radius) {
+  const Eigen::Vector3d w = origin - axis_point;
+  const Eigen::Vector3d w_perp = w - w.dot(axis) * axis;
+  const double c = w_perp.squaredNorm() - radius * radius;
+  if (c <= 0) return std::nullopt;  // the origin inside the cylinder
+  const Eigen::Vector3d u_perp = u - u.dot(axis) * axis;
+  const double qa = u_perp.squaredNorm();
+  const double qb = 2.0 * u_perp.dot(w_perp);
+  const double disc = qb * qb - 4.0 * qa * c;
+  if (qa < 1e-12 || disc < 0) return std::nullopt;
+  RayCylinderHit hit;
+  hit.range_m = (-qb - std::sqrt(disc)) / (2.0 * qa);
+  if (hit.range_m <= 0) return std::nullopt;
+  const Eigen::Vector3d p = w + hit.range_m * u;  // from the axis point
+  hit.axial_m = p.dot(axis);
+  hit.normal_F = (p - hit.axial_m * axis) / radius;
+  return hit;
+}
+
 AlongRayCylinderFit fitCylinderAlongRays(const std::vector<RayPoint>& points,
                                          const CylinderPrimitive& initial,
                                          const AlongRayFitParams& params) {

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,5 +77,19 @@ AlongRayCylinderFit fitCylinderAlongRays(const std::vector<RayPoint>& points,
 double alongRayHitRange(const Eigen::Vector3d& origin, const Eigen::Vector3d& u,
                         const Eigen::Vector3d& axis_point, const Eigen::Vector3d& axis,
                         double radius);
+
+/// Where the ray from `origin` along unit `u` first meets the infinite cylinder (point, unit
+/// axis, radius), without the silhouette extension: the range along the ray, the axial
+/// coordinate from `axis_point`, and the outward unit normal there. nullopt for a miss, a ray
+/// along the axis, a hit behind the origin, or an origin inside the cylinder.
+struct RayCylinderHit {
+  double range_m = 0.0;
+  double axial_m = 0.0;
+  Eigen::Vector3d normal_F = Eigen::Vector3d::Zero();
+};
+std::optional<RayCylinderHit> rayCylinderHit(const Eigen::Vector3d& origin,
+                                             const Eigen::Vector3d& u,
+                                             const Eigen::Vector3d& axis_point,
+                                             const Eigen::Vector3d& axis, double radius);
 
 }  // namespace artisan::modeling
