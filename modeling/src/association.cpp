@@ -108,6 +108,39 @@ bool inlineBodyInGap(const std::vector<Primitive>& primitives, const CylinderPri
   return false;
 }
 
+/// After a merge of pieces: relabels each absorbed region to its kept one, removes the dropped
+/// primitives, renumbers those of kind Shape `prefix`1..n in order and gives each merge
+/// (merge_of: primitive index -> merge, -1 none) its kept primitive's new id. Returns each old
+/// index's new one (a dropped primitive's: unspecified).
+template <class Shape, class Merge>
+std::vector<std::size_t> dropAndRenumber(std::vector<Primitive>& primitives,
+                                         std::vector<int>& quadric_labels,
+                                         const std::unordered_map<int, int>& relabel,
+                                         const std::vector<bool>& drop, const std::string& prefix,
+                                         const std::vector<std::size_t>& merge_of,
+                                         std::vector<Merge>& merges) {
+  for (int& label : quadric_labels) {
+    if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
+  }
+  std::vector<std::size_t> moved_to(primitives.size());
+  std::iota(moved_to.begin(), moved_to.end(), 0);
+  std::size_t w = 0;
+  int next = 0;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (drop[j]) continue;
+    if (std::holds_alternative<Shape>(primitives[j].shape)) {
+      primitives[j].id = prefix + std::to_string(++next);
+      if (merge_of[j] != static_cast<std::size_t>(-1))
+        merges[merge_of[j]].kept_id = primitives[j].id;
+    }
+    if (w != j) primitives[w] = std::move(primitives[j]);
+    moved_to[j] = w;
+    ++w;
+  }
+  primitives.resize(w);
+  return moved_to;
+}
+
 }  // namespace
 
 void validate(const CylinderAssociationParams& p) {
@@ -217,23 +250,8 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
     if (new_index != nullptr) *new_index = std::move(moved_to);
     return merges;
   }
-  for (int& label : quadric_labels) {
-    if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
-  }
-  std::size_t w = 0;
-  int next_cyl = 0;
-  for (std::size_t j = 0; j < primitives.size(); ++j) {
-    if (drop[j]) continue;
-    if (std::holds_alternative<CylinderPrimitive>(primitives[j].shape)) {
-      primitives[j].id = "cyl-" + std::to_string(++next_cyl);
-      if (merge_of[j] != static_cast<std::size_t>(-1))
-        merges[merge_of[j]].kept_id = primitives[j].id;
-    }
-    if (w != j) primitives[w] = std::move(primitives[j]);
-    moved_to[j] = w;
-    ++w;
-  }
-  primitives.resize(w);
+  moved_to = dropAndRenumber<CylinderPrimitive>(primitives, quadric_labels, relabel, drop, "cyl-",
+                                                merge_of, merges);
   if (new_index != nullptr) {
     new_index->resize(moved_to.size());
     for (std::size_t j = 0; j < moved_to.size(); ++j) (*new_index)[j] = moved_to[joined[j]];
@@ -532,22 +550,8 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     merges.push_back(std::move(merge));
   }
   if (merges.empty()) return merges;
-  for (int& label : quadric_labels) {
-    if (const auto it = relabel.find(label); it != relabel.end()) label = it->second;
-  }
-  std::size_t w = 0;
-  int next_plane = 0;
-  for (std::size_t j = 0; j < primitives.size(); ++j) {
-    if (drop[j]) continue;
-    if (std::holds_alternative<PlanePrimitive>(primitives[j].shape)) {
-      primitives[j].id = "pl-" + std::to_string(++next_plane);
-      if (merge_of[j] != static_cast<std::size_t>(-1))
-        merges[merge_of[j]].kept_id = primitives[j].id;
-    }
-    if (w != j) primitives[w] = std::move(primitives[j]);
-    ++w;
-  }
-  primitives.resize(w);
+  dropAndRenumber<PlanePrimitive>(primitives, quadric_labels, relabel, drop, "pl-", merge_of,
+                                  merges);
   return merges;
 }
 
