@@ -321,7 +321,13 @@ ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
 
 ViewModel reconstructView(const std::vector<OrganizedScan>& frames,
                           const ReconstructionParams& params, std::string name) {
-  const ModelResult result = reconstruct(frames, params);
+  // No extent walk behind occluders: fusion measures each cylinder on every view's pixels
+  // within its members' extents, and an extent carried on in one view gathered other objects'
+  // pixels in the others (IODOX, three poses: a 5.71 cm line +1.2 -> +13.5 mm). The other
+  // views fill what one view's occluders hid.
+  ReconstructionParams view_params = params;
+  view_params.support.max_occluded_extension_m = 0.0;
+  const ModelResult result = reconstruct(frames, view_params);
   const RangeImage averaged = averageFrames(frames, result.roi, params.averaging);
   return makeViewModel(result, averaged, frames.front().X_FS, std::move(name));
 }

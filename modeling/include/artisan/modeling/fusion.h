@@ -79,7 +79,11 @@ struct ViewModel {
 ViewModel makeViewModel(const ModelResult& result, const RangeImage& averaged,
                         const Eigen::Isometry3d& X_FS, std::string name);
 
-/// reconstruct() on frames of one pose, then makeViewModel (re-averaging the frames).
+/// reconstruct() on frames of one pose, then makeViewModel (re-averaging the frames). The
+/// cylinders' extents are not carried on behind occluders here
+/// (SupportRefinementParams::max_occluded_extension_m is set to 0): fusion's refit on every
+/// view's pixels fills what one view's occluders hid, and an extent carried on in one view
+/// gathered other objects' pixels in the others.
 ViewModel reconstructView(const std::vector<OrganizedScan>& frames_same_pose,
                           const ReconstructionParams& params, std::string name);
 
