@@ -12,6 +12,7 @@
 #include "artisan/common/error.h"
 #include "artisan/modeling/moments.h"
 #include "artisan/modeling/uncertainty.h"
+#include "small_util.h"
 #include "union_find.h"
 
 namespace artisan::modeling {
@@ -303,21 +304,14 @@ struct PlaneWithHull {
   std::vector<Eigen::Vector2d> hull;
 };
 
-/// The plane of moments `pm` (of points relative to `origin`), oriented towards `p_FS`, and the
-/// convex hull of `points` projected on it.
-PlaneWithHull planeWithHull(const PlaneMoments& pm, const Eigen::Vector3d& origin,
-                            const Eigen::Vector3d& p_FS,
-                            const std::vector<Eigen::Vector3d>& points) {
+/// The convex hull of `points` projected on the plane of unit `normal` through `origin_F`
+/// (`plane` left as given).
+PlaneWithHull hullOnPlane(const Eigen::Vector3d& normal, const Eigen::Vector3d& origin_F,
+                          const std::vector<Eigen::Vector3d>& points) {
   PlaneWithHull out;
-  out.plane = pm.fit();
-  const Eigen::Vector3d mean = pm.s / pm.w + origin;
-  if (out.plane.normal_F.dot(p_FS - mean) < 0) out.plane.normal_F *= -1.0;
-  out.plane.offset_m = out.plane.normal_F.dot(mean);
-  const Eigen::Vector3d t =
-      std::abs(out.plane.normal_F.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-  out.u_F = out.plane.normal_F.cross(t).normalized();
-  out.v_F = out.plane.normal_F.cross(out.u_F);
-  out.origin_F = mean - (out.plane.normal_F.dot(mean) - out.plane.offset_m) * out.plane.normal_F;
+  out.u_F = detail::anyPerpendicular(normal);
+  out.v_F = normal.cross(out.u_F);
+  out.origin_F = origin_F;
   std::vector<Eigen::Vector2d> uv;
   uv.reserve(points.size());
   for (const Eigen::Vector3d& p : points) {
@@ -325,6 +319,20 @@ PlaneWithHull planeWithHull(const PlaneMoments& pm, const Eigen::Vector3d& origi
     uv.emplace_back(d.dot(out.u_F), d.dot(out.v_F));
   }
   out.hull = convexHull2d(std::move(uv));
+  return out;
+}
+
+/// The plane of moments `pm` (of points relative to `origin`), oriented towards `p_FS`, and the
+/// convex hull of `points` projected on it.
+PlaneWithHull planeWithHull(const PlaneMoments& pm, const Eigen::Vector3d& origin,
+                            const Eigen::Vector3d& p_FS,
+                            const std::vector<Eigen::Vector3d>& points) {
+  PlaneFit plane = pm.fit();
+  const Eigen::Vector3d mean = pm.s / pm.w + origin;
+  if (plane.normal_F.dot(p_FS - mean) < 0) plane.normal_F *= -1.0;
+  plane.offset_m = plane.normal_F.dot(mean);
+  PlaneWithHull out = hullOnPlane(plane.normal_F, mean, points);
+  out.plane = plane;
   return out;
 }
 
@@ -343,6 +351,12 @@ std::vector<Eigen::Vector3d> outlineOf(const PlaneWithHull& p) {
   out.reserve(p.hull.size());
   for (const Eigen::Vector2d& h : p.hull) out.push_back(p.origin_F + h.x() * p.u_F + h.y() * p.v_F);
   return out;
+}
+
+/// The noise of vertex i itself (smoothed), metres: GridMesh::vertex_sigma_m at the pixel's
+/// range noise.
+double vertexSigmaAt(const GridMesh& mesh, std::size_t i) {
+  return (mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0) * mesh.sigmaAt(i);
 }
 
 /// Inside (or on) a counter-clockwise convex polygon of at least 3 vertices.
@@ -386,14 +400,12 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
   // Each piece's inliers: the pixels of its region within 3 vertex sigmas of its plane (mixed
   // pixels at its silhouette, which a trimmed plane of extraction left out, would tilt its
   // moments).
-  const double vertex_scale = mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0;
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     if (!mesh.vertex(i)) continue;
     const auto it = group_of_region.find(quadric_labels[i]);
     if (it == group_of_region.end()) continue;
     const auto& plane = std::get<PlanePrimitive>(primitives[planes[it->second]].shape);
-    if (std::abs(plane.normal_F.dot(mesh.p_FP[i]) - plane.offset_m) >
-        3.0 * vertex_scale * mesh.sigmaAt(i))
+    if (std::abs(plane.normal_F.dot(mesh.p_FP[i]) - plane.offset_m) > 3.0 * vertexSigmaAt(mesh, i))
       continue;
     PlaneGroup& g = groups[it->second];
     g.pixels.push_back(i);
@@ -541,8 +553,7 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
     PlanePrimitive shape;
     shape.normal_F = fit.plane.normal_F;
     shape.offset_m = fit.plane.offset_m;
-    for (const Eigen::Vector2d& h : fit.hull)
-      shape.boundary_F.push_back(fit.origin_F + h.x() * fit.u_F + h.y() * fit.v_F);
+    shape.boundary_F = outlineOf(fit);
     kept.shape = std::move(shape);
     kept.point_count = pixels.size();
     kept.fit_rms_m = std::sqrt(fit.plane.sum_sq_m2 / static_cast<double>(pixels.size()));
@@ -593,7 +604,6 @@ std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& pri
       }
     }
   }
-  const double vertex_scale = mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0;
   const auto planeOf = [&](int region) -> const PlanePrimitive* {
     if (region < 0 || owner[region] < 0) return nullptr;
     return std::get_if<PlanePrimitive>(&primitives[owner[region]].shape);
@@ -607,7 +617,7 @@ std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& pri
   }
   // The planes, largest first: each grows from its region through mesh links into the pixels
   // of other soft regions (or none) that lie on it, a pixel of another plane only where it
-  // lies nearer to this one.
+  // does not lie on that one.
   std::vector<int> plane_regions;
   for (std::size_t r = 0; r < n_labels; ++r) {
     if (planeOf(static_cast<int>(r)) != nullptr) plane_regions.push_back(static_cast<int>(r));
@@ -632,7 +642,7 @@ std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& pri
         const std::size_t j = mesh.index(r + kMeshDr[k], c + kMeshDc[k]);
         const int b = quadric_labels[j];
         if (b == region || (b >= 0 && protect[b])) continue;
-        const double gate = params.gate_vertex_sigma * vertex_scale * mesh.sigmaAt(j);
+        const double gate = params.gate_vertex_sigma * vertexSigmaAt(mesh, j);
         const double d = distance(pl, j);
         if (d > gate) continue;
         // Another plane keeps the pixels that lie on it (nearly coplanar neighbours would
@@ -671,17 +681,8 @@ std::vector<FragmentAbsorption> absorbPlaneFragments(std::vector<Primitive>& pri
     auto& plane = std::get<PlanePrimitive>(p.shape);
     std::vector<Eigen::Vector3d> points = plane.boundary_F;
     points.insert(points.end(), taken[region].begin(), taken[region].end());
-    const Eigen::Vector3d t =
-        std::abs(plane.normal_F.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d u = plane.normal_F.cross(t).normalized();
-    const Eigen::Vector3d v = plane.normal_F.cross(u);
-    const Eigen::Vector3d o = plane.offset_m * plane.normal_F;
-    std::vector<Eigen::Vector2d> uv;
-    uv.reserve(points.size());
-    for (const Eigen::Vector3d& q : points) uv.emplace_back((q - o).dot(u), (q - o).dot(v));
-    plane.boundary_F.clear();
-    for (const Eigen::Vector2d& h : convexHull2d(std::move(uv)))
-      plane.boundary_F.push_back(o + h.x() * u + h.y() * v);
+    plane.boundary_F =
+        outlineOf(hullOnPlane(plane.normal_F, plane.offset_m * plane.normal_F, points));
     for (const auto& [from, count] : taken_from[region]) {
       FragmentAbsorption report;
       report.plane_id = p.id;

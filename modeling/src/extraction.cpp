@@ -829,6 +829,15 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     plane.offset_m = plane.normal_F.dot(mean);
     const double plane_rms = std::sqrt(plane.sum_sq_m2 / static_cast<double>(pts.size()));
 
+    const auto addPlane = [&](PlanePrimitive shape, double rms_m, std::size_t points) {
+      Primitive prim;
+      prim.id = "pl-" + std::to_string(++n_planes);
+      prim.shape = std::move(shape);
+      prim.fit_rms_m = rms_m;
+      prim.point_count = points;
+      prim.region = label;
+      out.primitives.push_back(std::move(prim));
+    };
     const auto emitPlane = [&]() {
       if (pts.size() < params.min_plane_points) {
         out.rejected.push_back({label, "plane",
@@ -850,13 +859,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       for (const auto& h : convexHull2d(std::move(uv))) {
         shape.boundary_F.push_back(on_plane + h.x() * e1 + h.y() * e2);
       }
-      Primitive prim;
-      prim.id = "pl-" + std::to_string(++n_planes);
-      prim.shape = std::move(shape);
-      prim.fit_rms_m = plane_rms;
-      prim.point_count = pts.size();
-      prim.region = label;
-      out.primitives.push_back(std::move(prim));
+      addPlane(std::move(shape), plane_rms, pts.size());
     };
 
     if (region.flat) {
@@ -1026,17 +1029,11 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       emitPlane();
       continue;
     }
-    if (params.min_plane_inlier_fraction <= 1.0 && pts.size() >= params.min_plane_points) {
+    if (params.min_plane_inlier_fraction <= 1.0) {
       if (auto trimmed =
               detail::trimmedPlane(pts, mesh.p_FS, region_vertex_sigma_m, params.min_plane_points,
                                    params.min_plane_inlier_fraction, params.max_plane_rms_sigma)) {
-        Primitive prim;
-        prim.id = "pl-" + std::to_string(++n_planes);
-        prim.shape = std::move(trimmed->plane);
-        prim.fit_rms_m = trimmed->inlier_rms_m;
-        prim.point_count = trimmed->inliers;
-        prim.region = label;
-        out.primitives.push_back(std::move(prim));
+        addPlane(std::move(trimmed->plane), trimmed->inlier_rms_m, trimmed->inliers);
         continue;
       }
     }
