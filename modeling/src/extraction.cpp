@@ -797,6 +797,40 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     if (use_raw && unsmoothed->valid(i)) raw_points[label].push_back(unsmoothed->point_F(i));
   }
   std::vector<double> region_noise_m(quadrics.regions.size(), sigma_m);
+  // ExtractionParams::temporal_noise_reference: the region's own frame-to-frame noise.
+  // The median frame-to-frame sigma of a set of pixels (NaN with fewer than 10 that have it, or
+  // when under half of them have it): the median sample variance over the median of
+  // chi^2_d / d (Wilson-Hilferty), d = returns - 1.
+  const auto temporalSigma = [&](const auto& pixels, std::size_t n_pixels) {
+    std::vector<float> var;
+    std::vector<std::uint8_t> count;
+    for (const std::size_t i : pixels) {
+      const float v = unsmoothed->temporal_var_m2[i];
+      if (!std::isfinite(v) || unsmoothed->frame_count[i] < 3) continue;
+      var.push_back(v);
+      count.push_back(unsmoothed->frame_count[i]);
+    }
+    if (var.size() < 10 || 2 * var.size() < n_pixels)
+      return std::numeric_limits<double>::quiet_NaN();
+    const auto mid = static_cast<std::ptrdiff_t>(var.size() / 2);
+    std::nth_element(var.begin(), var.begin() + mid, var.end());
+    std::nth_element(count.begin(), count.begin() + mid, count.end());
+    const double d = static_cast<double>(count[static_cast<std::size_t>(mid)]) - 1.0;
+    const double median_ratio = std::pow(1.0 - 2.0 / (9.0 * d), 3.0);
+    return std::sqrt(static_cast<double>(var[static_cast<std::size_t>(mid)]) / median_ratio);
+  };
+  const bool temporal = params.temporal_noise_reference && use_raw &&
+                        unsmoothed->temporal_var_m2.size() == mesh.size() &&
+                        unsmoothed->frame_count.size() == mesh.size() &&
+                        !(mesh.waviness_rms_m2 > 0.0);
+  // The frames' spread only lowers the reference: where it is above the band's estimate the
+  // region's pixels flicker (mixed pixels along an edge, a far sensor's range steps), which
+  // is no reason to judge its models against more noise.
+  const auto comparisonSigma = [&](std::size_t k, double band_m) {
+    if (!temporal) return band_m;
+    const double s = temporalSigma(vertices[k], vertices[k].size());
+    return s < band_m ? s : band_m;
+  };
   int n_planes = 0;
   int n_cylinders = 0;
   int n_quadrics = 0;
@@ -884,7 +918,8 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     // and the noise: no model explains points better than their noise, and a cylinder that
     // does (a few-mm bump of a stereo surface fitted to its correlated noise) has found noise,
     // not a pipe. The noise bound also decides before any fit when no cylinder could pass.
-    const double cmp_sigma_m = use_raw ? region_raw_sigma_m : region_vertex_sigma_m;
+    const double cmp_sigma_m =
+        use_raw ? comparisonSigma(k, region_raw_sigma_m) : region_vertex_sigma_m;
     const auto gainOver = [&](double rms_m) {
       const double ref2 = std::max(rms_m * rms_m, cmp_sigma_m * cmp_sigma_m);
       return static_cast<double>(pts.size()) * (plane_rms_cmp * plane_rms_cmp - ref2) /

@@ -231,6 +231,37 @@ TEST(Reconstruct, CylinderSeenFromOneSide) {
   EXPECT_NEAR(c.y(), 0.1, 0.02);
 }
 
+// A pipe 4 pixels across (the testbed's A: r 4.8 cm at 5.5 m) deviates from its plane by
+// less than the noise. Judged against a noise 15% too high (as the band estimate of a cluttered
+// scene comes out), a plane "explains it within the noise"; the frames' own spread, which the
+// averaging measured per pixel, is the noise it is judged against by default.
+TEST(Reconstruct, ThinPipeIsJudgedAgainstTheFramesOwnNoise) {
+  const double r = 0.048;
+  Scene scene;
+  scene.rectangles.push_back(
+      {Eigen::Vector3d(6.1, 0, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 3, 3});
+  scene.cylinders.push_back({Eigen::Vector3d(5.5, 0.05, -1.0), Eigen::Vector3d::UnitZ(), r, 2.0});
+  // Measured: found on 5 of the 6 seeds by default, radii within 3.3 mm; on none with the
+  // stated noise as reference (the plane's RMS 1.52-1.66 cm against 1.72 cm).
+  int found_on = 0;
+  int found_off = 0;
+  for (unsigned seed : {1u, 2u, 3u, 4u, 5u, 6u}) {
+    const auto frames = testing::scanFrames(scene, smallScanner(kPaperSigmaM), kPaperFrames, seed);
+    ReconstructionParams params;
+    params.sigma_m = 1.15 * kPaperSigmaM / std::sqrt(kPaperFrames);
+    const ModelResult on = reconstruct(frames, params);
+    for (const auto* c : cylinders(on)) {
+      ++found_on;
+      EXPECT_NEAR(c->radius_m, r, 0.006) << "seed " << seed;
+      EXPECT_GT(std::abs(c->axis_direction_F.z()), std::cos(2 * kDeg)) << "seed " << seed;
+    }
+    params.extraction.temporal_noise_reference = false;
+    found_off += static_cast<int>(cylinders(reconstruct(frames, params)).size());
+  }
+  EXPECT_GE(found_on, 5);
+  EXPECT_LE(found_off, 1);
+}
+
 // TARGET NOT MET (issue 5): measured 1 of 2 cylinders at sigma 2 cm: one pipe's region spans
 // the junction and its refinement diverges ("radius absurd: 2e+03 m"). Enable when it passes.
 TEST(Reconstruct, DISABLED_TJointGivesTwoCylinders) {

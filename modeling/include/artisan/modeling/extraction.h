@@ -63,6 +63,15 @@ struct ExtractionParams {
   /// with 2 extra parameters under the plane hypothesis; the noise bound keeps a cylinder fitted
   /// into correlated noise from looking significant) must exceed this. Range > 0. Default 30.
   double min_cylinder_gain = 30.0;
+  /// The noise those comparisons (and the corner test below) are made against: the band's
+  /// spatial estimate (the median over the region's pixels of their sigma) or, on (default)
+  /// for an averaged sequence whose mesh shows no correlated error (GridMesh::waviness_rms_m2
+  /// 0), the region's own frame-to-frame noise where that is lower: the median over its pixels
+  /// of RangeImage::temporal_var_m2, corrected to a mean. The spatial estimate is a median
+  /// over windows, which in a cluttered scene hold curvature and edges: 3-8% above the noise
+  /// on the testbed, 76% above it in the IODOX cell (8.8 mm against 5.0 mm at 2 cm, 16
+  /// frames), where a pipe a few pixels across deviates from its plane by less than that.
+  bool temporal_noise_reference = true;
   /// The plane of that comparison is fitted and measured along the rays from the sensor, like
   /// the cylinder (kAlongRay; the maximum-likelihood plane for range noise). False: the
   /// orthogonal least-squares plane, whose residuals are the range noise times the incidence
