@@ -39,6 +39,7 @@ struct ModelOptions {
   bool no_plane_merge = false;
   bool no_cones = false;
   bool region_split = false;
+  bool merge_backoff = false;
   bool plane_along_rays = false;
   bool corner_along_rays = false;
   double sigma_m = 0.0;
@@ -87,6 +88,7 @@ void runModel(const ModelOptions& o) {
   modeling::ReconstructionParams params;
   params.extraction.cone.enabled = !o.no_cones;
   params.region_split.enabled = o.region_split;
+  params.merge_backoff.enabled = o.merge_backoff;
   params.extraction.plane_residuals_along_rays = o.plane_along_rays;
   params.extraction.corner_residuals_along_rays = o.corner_along_rays;
   if (!o.roi.empty()) {
@@ -205,6 +207,13 @@ void runModel(const ModelOptions& o) {
     if (written.contains("joints")) j["joints"] = written["joints"];
     if (written.contains("valves")) j["valves"] = written["valves"];
     j["pipe_runs"] = modeling::pipeRuns(world.joints);
+    for (const auto& b : result.merge_backoffs) {
+      j["merge_backoffs"].push_back({{"region", b.region},
+                                     {"new_region", b.new_region},
+                                     {"kept_points", b.kept_points},
+                                     {"split_points", b.split_points},
+                                     {"cost_m2", b.cost}});
+    }
     for (const auto& s : result.region_splits) {
       j["region_splits"].push_back({{"region", s.region},
                                     {"new_region", s.new_region},
@@ -285,6 +294,12 @@ void runModel(const ModelOptions& o) {
     std::printf("valve: body %s on %s%s at (%.3f, %.3f, %.3f) m\n", v.body.c_str(), pipes.c_str(),
                 parts.empty() ? "" : (", parts " + parts).c_str(), v.p_F.x(), v.p_F.y(), v.p_F.z());
   }
+  for (const auto& b : result.merge_backoffs) {
+    std::printf(
+        "region %d: quadric merge undone (E_T %.3g m^2), %zu points split off as region "
+        "%d, %zu left\n",
+        b.region, b.cost, b.split_points, b.new_region, b.kept_points);
+  }
   for (const auto& s : result.region_splits) {
     std::printf(
         "region %d: a cylinder of %zu points (r %.3f m) split off as region %d, %zu points "
@@ -361,6 +376,10 @@ void addModelCommand(CLI::App& app) {
   cmd->add_flag("--no-cones", options->no_cones,
                 "Do not try tapered cylinders as cones (reducers): every curved region's "
                 "cylinder is kept as fitted (for comparisons)");
+  cmd->add_flag("--merge-backoff", options->merge_backoff,
+                "Undo the costliest quadric merges of the regions whose cylinder was rejected (a "
+                "tee's two pipes, a pipe and its post joined) and extract the parts again; more "
+                "pipes found, and more false cylinders (README)");
   cmd->add_flag("--region-split", options->region_split,
                 "Search the regions whose cylinder was rejected for a cylinder to split off (a "
                 "pipe merged with its support post or its tee's branch; RANSAC over oriented "

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <unordered_map>
 #include <variant>
@@ -82,6 +83,100 @@ std::array<std::uint8_t, 3> labelColour(int label) {
           static_cast<std::uint8_t>(64 + (h >> 8) % 192)};
 }
 
+/// A primitive of a curved kind (not a plane, not an unclassified quadric).
+bool curved(const Primitive& p) {
+  return !std::holds_alternative<PlanePrimitive>(p.shape) &&
+         !std::holds_alternative<QuadricPrimitive>(p.shape);
+}
+
+/// The quadric regions whose cylinder `extraction` rejected and that a back-off or a split can
+/// search: enough points, some curvature, no curved primitive.
+std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size_t n_regions,
+                                         std::size_t min_points) {
+  std::vector<char> has_curved(n_regions, 0);
+  for (const Primitive& p : extraction.primitives) {
+    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
+      has_curved[static_cast<std::size_t>(p.region)] = 1;
+  }
+  std::vector<int> out;
+  for (const RejectedCandidate& r : extraction.rejected) {
+    if (r.kind != "cylinder" || r.region < 0 || static_cast<std::size_t>(r.region) >= n_regions ||
+        has_curved[static_cast<std::size_t>(r.region)] || r.point_count < min_points)
+      continue;
+    // No curvature to look for.
+    if (r.reason.rfind("a plane explains the points within the noise", 0) == 0) continue;
+    if (std::find(out.begin(), out.end(), r.region) == out.end()) out.push_back(r.region);
+  }
+  return out;
+}
+
+/// MergeBackoffParams: undoes merges of rejected regions on a trial copy of `quadric`, depth
+/// by depth, and applies to `quadric` only the back-offs of regions where some part came out
+/// curved. Returns those, in the order applied.
+std::vector<MergeBackoff> backOffRejectedMerges(const GridMesh& mesh,
+                                                const PlanarSegmentation& planar,
+                                                QuadricSegmentation& quadric,
+                                                const Extraction& extraction,
+                                                const ReconstructionParams& params,
+                                                const RangeImage& averaged, double sigma_m) {
+  const MergeBackoffParams& bp = params.merge_backoff;
+  ARTISAN_THROW_UNLESS(bp.min_part_points >= 1 && bp.max_depth >= 1,
+                       "merge back-off: need min_part_points >= 1 and max_depth >= 1, got ",
+                       bp.min_part_points, ", ", bp.max_depth);
+  QuadricSegmentation trial = quadric;
+  std::vector<int> origin(trial.regions.size());
+  std::iota(origin.begin(), origin.end(), 0);
+  std::vector<MergeBackoff> steps;
+  std::vector<int> candidates =
+      rejectedCylinderRegions(extraction, trial.regions.size(), 2 * bp.min_part_points);
+  std::vector<char> walked(trial.regions.size(), 0);
+  Extraction latest;
+  for (int depth = 0; depth < bp.max_depth && !candidates.empty(); ++depth) {
+    bool any = false;
+    for (const int region : candidates) {
+      if (const auto step = undoCostliestQuadricMerge(mesh, planar, trial, region,
+                                                      bp.min_part_points, params.quadric)) {
+        const int root = origin[static_cast<std::size_t>(region)];
+        origin.push_back(root);
+        walked[static_cast<std::size_t>(root)] = 1;
+        steps.push_back(*step);
+        any = true;
+      }
+    }
+    if (!any) break;
+    latest = extractPrimitives(mesh, trial, params.extraction, &averaged, sigma_m);
+    candidates.clear();
+    for (const int r :
+         rejectedCylinderRegions(latest, trial.regions.size(), 2 * bp.min_part_points)) {
+      if (walked[static_cast<std::size_t>(origin[static_cast<std::size_t>(r)])] != 0)
+        candidates.push_back(r);
+    }
+  }
+  if (steps.empty()) return {};
+  std::vector<char> success(quadric.regions.size(), 0);
+  for (const Primitive& p : latest.primitives) {
+    if (p.region >= 0 && curved(p))
+      success[static_cast<std::size_t>(origin[static_cast<std::size_t>(p.region)])] = 1;
+  }
+  // Replay the successful regions' steps on `quadric`, where the new labels differ.
+  std::vector<int> label_of(trial.regions.size(), -1);
+  std::iota(label_of.begin(),
+            label_of.begin() + static_cast<std::ptrdiff_t>(quadric.regions.size()), 0);
+  std::vector<MergeBackoff> applied;
+  for (const MergeBackoff& s : steps) {
+    if (success[static_cast<std::size_t>(origin[static_cast<std::size_t>(s.region)])] == 0)
+      continue;
+    const int from = label_of[static_cast<std::size_t>(s.region)];
+    const auto step =
+        undoCostliestQuadricMerge(mesh, planar, quadric, from, bp.min_part_points, params.quadric);
+    ARTISAN_THROW_UNLESS(step.has_value(), "merge back-off: replay of region ", s.region,
+                         " found no merge to undo");
+    label_of[static_cast<std::size_t>(s.new_region)] = step->new_region;
+    applied.push_back(*step);
+  }
+  return applied;
+}
+
 }  // namespace
 
 ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
@@ -139,25 +234,27 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
       extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
   out.timings.push_back(clock.lap("primitive extraction"));
   throwIfCancelled("modeling (after primitive extraction)");
+  if (params.merge_backoff.enabled) {
+    out.merge_backoffs =
+        backOffRejectedMerges(out.mesh, planar, quadric, extraction, params, averaged, out.sigma_m);
+    if (!out.merge_backoffs.empty()) {
+      extraction = extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
+    }
+    out.quadric_regions = quadric.regions.size();
+    out.timings.push_back(clock.lap("merge back-off"));
+    throwIfCancelled("modeling (after merge back-off)");
+  }
   if (params.region_split.enabled) {
     // Regions tried without a split, and the split-off parts, are not searched again; a
     // remainder is (it can hold another pipe).
     std::vector<char> done(quadric.regions.size(), 0);
     for (int round = 0; round < params.region_split.max_rounds; ++round) {
-      std::vector<char> curved(quadric.regions.size(), 0);
-      for (const Primitive& p : extraction.primitives) {
-        if (p.region >= 0 && !std::holds_alternative<PlanePrimitive>(p.shape) &&
-            !std::holds_alternative<QuadricPrimitive>(p.shape))
-          curved[p.region] = 1;
-      }
       std::vector<int> candidates;
-      for (const RejectedCandidate& r : extraction.rejected) {
-        if (r.kind != "cylinder" || r.region < 0 || curved[r.region] || done[r.region]) continue;
-        if (r.point_count < params.region_split.min_region_points) continue;
-        // No curvature to look for.
-        if (r.reason.rfind("a plane explains the points within the noise", 0) == 0) continue;
-        done[r.region] = 1;
-        candidates.push_back(r.region);
+      for (const int region : rejectedCylinderRegions(extraction, quadric.regions.size(),
+                                                      params.region_split.min_region_points)) {
+        if (done[static_cast<std::size_t>(region)] != 0) continue;
+        done[static_cast<std::size_t>(region)] = 1;
+        candidates.push_back(region);
       }
       const auto splits =
           splitMixedRegions(out.mesh, quadric, candidates, params.region_split, params.extraction);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 #include <random>
+#include <unordered_map>
 
 #include "artisan/common/error.h"
 #include "small_util.h"
@@ -239,6 +240,87 @@ std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmenta
     for (std::size_t k = 0; k < n; ++k) local[px[k]] = -1;
   }
   return splits;
+}
+
+std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
+                                                      const PlanarSegmentation& planar,
+                                                      QuadricSegmentation& quadrics, int region,
+                                                      std::size_t min_part_points,
+                                                      const QuadricSegmentationParams& params) {
+  ARTISAN_THROW_UNLESS(region >= 0 && static_cast<std::size_t>(region) < quadrics.regions.size(),
+                       "merge back-off: region ", region, " out of range (",
+                       quadrics.regions.size(), " regions)");
+  ARTISAN_THROW_UNLESS(
+      quadrics.labels.size() == mesh.size() && planar.labels.size() == mesh.size() &&
+          quadrics.region_of_planar.size() == planar.regions.size(),
+      "merge back-off: labels do not match the mesh (", quadrics.labels.size(), " quadric, ",
+      planar.labels.size(), " planar labels, ", mesh.size(), " vertices)");
+  QuadricRegion& whole = quadrics.regions[static_cast<std::size_t>(region)];
+  if (whole.planar_regions.size() < 2) return std::nullopt;
+  // Union-find over the region's patches, replaying its merges in order; the side that each
+  // merge joined on (its drop root's set at that time) could be cut off again by undoing it.
+  std::unordered_map<int, int> parent;
+  std::unordered_map<int, std::size_t> size;
+  for (const int k : whole.planar_regions) {
+    parent[k] = k;
+    size[k] = planar.regions[static_cast<std::size_t>(k)].count;
+  }
+  const auto root = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  std::vector<const QuadricMerge*> merges;
+  for (const QuadricMerge& m : quadrics.history) {
+    if (parent.count(m.keep) != 0 && parent.count(m.drop) != 0) merges.push_back(&m);
+  }
+  std::size_t total = 0;
+  for (const int k : whole.planar_regions) total += size[k];
+  // The costliest merge whose two sides could each hold a cylinder: where two objects' patches
+  // were joined, the union fitted worst.
+  std::ptrdiff_t chosen = -1;
+  for (std::size_t m = 0; m < merges.size(); ++m) {
+    const int keep = root(merges[m]->keep);
+    const int drop = root(merges[m]->drop);
+    const std::size_t side = size[drop];
+    if (side >= min_part_points && total - side >= min_part_points &&
+        (chosen < 0 || merges[m]->cost > merges[static_cast<std::size_t>(chosen)]->cost))
+      chosen = static_cast<std::ptrdiff_t>(m);
+    parent[drop] = keep;
+    size[keep] += side;
+  }
+  if (chosen < 0) return std::nullopt;
+  const QuadricMerge& undone = *merges[static_cast<std::size_t>(chosen)];
+  for (const int k : whole.planar_regions) parent[k] = k;
+  for (std::ptrdiff_t m = 0; m < chosen; ++m)
+    parent[root(merges[static_cast<std::size_t>(m)]->drop)] =
+        root(merges[static_cast<std::size_t>(m)]->keep);
+  const int drop_root = root(undone.drop);
+  std::vector<int> kept, moved;
+  for (const int k : whole.planar_regions) (root(k) == drop_root ? moved : kept).push_back(k);
+  if (kept.empty() || moved.empty()) return std::nullopt;
+
+  const int new_label = static_cast<int>(quadrics.regions.size());
+  QuadricRegion part;
+  part.planar_regions = moved;
+  for (const int k : moved) {
+    part.count += planar.regions[static_cast<std::size_t>(k)].count;
+    quadrics.region_of_planar[static_cast<std::size_t>(k)] = new_label;
+  }
+  part.flat = isFlatPatchSet(mesh, planar, moved, params);
+  QuadricRegion rest;
+  rest.planar_regions = kept;
+  for (const int k : kept) rest.count += planar.regions[static_cast<std::size_t>(k)].count;
+  rest.flat = isFlatPatchSet(mesh, planar, kept, params);
+  quadrics.regions[static_cast<std::size_t>(region)] = std::move(rest);
+  quadrics.regions.push_back(std::move(part));
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int l = planar.labels[i];
+    if (l >= 0 && quadrics.region_of_planar[static_cast<std::size_t>(l)] == new_label)
+      quadrics.labels[i] = new_label;
+  }
+  const QuadricRegion& kept_region = quadrics.regions[static_cast<std::size_t>(region)];
+  return MergeBackoff{region, new_label, kept_region.count, quadrics.regions.back().count,
+                      undone.cost};
 }
 
 }  // namespace artisan::modeling

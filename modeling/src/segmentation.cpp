@@ -411,6 +411,22 @@ struct PlanarWorkspace {
   std::vector<double> excess;
 };
 
+/// The sigma a flat patch's plane RMS is judged by: the vertices' noise and the surfaces'
+/// correlated error.
+double flatSigma(const GridMesh& mesh) {
+  return mesh.waviness_rms_m2 > 0.0
+             ? std::sqrt(mesh.vertex_sigma_m * mesh.vertex_sigma_m + mesh.waviness_rms_m2)
+             : mesh.vertex_sigma_m;
+}
+
+/// Whether the plane through the union of `patches` has an RMS within `max_rms_m`.
+bool isFlatUnion(const PlanarSegmentation& planar, const std::vector<int>& patches,
+                 double max_rms_m) {
+  PlaneMoments sum;
+  for (int k : patches) sum += planar.regions[k].moments;
+  return sum.w > 0 && std::sqrt(sum.fitError() / sum.w) <= max_rms_m;
+}
+
 }  // namespace
 
 PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationParams& params) {
@@ -791,11 +807,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   const double sigma2 = std::max(mesh.sigma_m * mesh.sigma_m, 1e-12);
   const double wavy =
       mesh.waviness_m2 / sigma2 * params.waviness_threshold_sigma2 / params.merge_threshold_sigma2;
-  // A plane's RMS sees the vertices' noise and the surfaces' correlated error.
-  const double flat_sigma_m =
-      mesh.waviness_rms_m2 > 0.0
-          ? std::sqrt(mesh.vertex_sigma_m * mesh.vertex_sigma_m + mesh.waviness_rms_m2)
-          : mesh.vertex_sigma_m;
+  const double flat_sigma_m = flatSigma(mesh);
 
   // Shared moment frame: centroid and RMS extent of all vertices.
   MomentFrame frame;
@@ -935,6 +947,7 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
     ++version[keep];
     parent[drop] = keep;
     ++out.merges;
+    out.history.push_back({keep, drop, top.cost});
     adjacency[keep].erase(drop);
     for (const auto& [other, b] : adjacency[drop]) {
       if (other == keep) continue;
@@ -965,15 +978,26 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   // of one plane); anything else is a curved-surface candidate.
   for (QuadricRegion& region : out.regions) {
     if (!region.flat || region.planar_regions.size() < 2) continue;
-    PlaneMoments sum;
-    for (int k : region.planar_regions) sum += planar.regions[k].moments;
-    region.flat = std::sqrt(sum.fitError() / sum.w) <= params.flat_rms_sigma * flat_sigma_m;
+    region.flat = isFlatUnion(planar, region.planar_regions, params.flat_rms_sigma * flat_sigma_m);
   }
   out.labels.assign(n, -1);
   for (std::size_t i = 0; i < n; ++i) {
     if (planar.labels[i] >= 0) out.labels[i] = out.region_of_planar[planar.labels[i]];
   }
   return out;
+}
+
+bool isFlatPatchSet(const GridMesh& mesh, const PlanarSegmentation& planar,
+                    const std::vector<int>& patches, const QuadricSegmentationParams& params) {
+  const double max_rms_m = params.flat_rms_sigma * flatSigma(mesh);
+  for (int k : patches) {
+    ARTISAN_THROW_UNLESS(k >= 0 && static_cast<std::size_t>(k) < planar.regions.size(),
+                         "isFlatPatchSet: planar region ", k, " out of range (",
+                         planar.regions.size(), " regions)");
+    const PlanarRegion& region = planar.regions[static_cast<std::size_t>(k)];
+    if (region.count >= params.min_patch_points && !(region.rms_m <= max_rms_m)) return false;
+  }
+  return patches.size() < 2 || isFlatUnion(planar, patches, max_rms_m);
 }
 
 }  // namespace artisan::modeling

@@ -1,10 +1,12 @@
-// The consensus region split (modeling/region_split.h): a region holding a pipe and the post it
-// rests on (one quadric region, as the testbed's pipe B and its posts come out at the paper's
-// noise) gives its pipe back as a region of its own. Synthetic scans, fixed seeds.
+// The consensus region split and the merge back-off (modeling/region_split.h): a region
+// holding a pipe and the post it rests on (one quadric region, as the testbed's pipe B and its
+// posts come out at the paper's noise) gives its pipe back as a region of its own. Synthetic
+// scans, fixed seeds.
 #include "artisan/modeling/region_split.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -145,6 +147,128 @@ TEST(RegionSplit, BadParamsAndLabelsAreErrors) {
   p = {};
   p.enabled = true;
   EXPECT_THROW(splitMixedRegions(f.mesh, f.quadrics, {5}, p, {}), Error);
+}
+
+/// The planar segmentation of the pipe-on-a-post scan, and a quadric segmentation made by hand
+/// from it: region 0 joins the pipe's patches (cheap merges), then the post's, then the two
+/// sets (the costliest merge), then one more small pipe patch (cheap again, so the last merge
+/// is not the costliest). Every other patch is a region of its own.
+struct MergedFixture {
+  GridMesh mesh;
+  PlanarSegmentation planar;
+  QuadricSegmentation quadrics;
+  std::vector<int> pipe_patches, post_patches;
+};
+
+MergedFixture pipeAndPostMergedByHand() {
+  const auto frames = testing::scanFrames(pipeOnAPost(), scanner(), kFrames, 11);
+  const RangeImage averaged =
+      averageFrames(frames, resolveRoi({}, frames.front().width, frames.front().height), {});
+  const double sigma_m = kSigmaM / std::sqrt(kFrames);
+  MergedFixture f;
+  f.mesh = buildMesh(smoothRange(averaged, sigma_m, {}), sigma_m, {});
+  f.planar = segmentPlanes(f.mesh, {});
+  const std::size_t np = f.planar.regions.size();
+  std::vector<std::size_t> pipe(np, 0), post(np, 0);
+  for (std::size_t i = 0; i < f.mesh.size(); ++i) {
+    const int l = f.planar.labels[i];
+    if (l < 0) continue;
+    pipe[static_cast<std::size_t>(l)] += onPipe(f.mesh.p_FP[i]);
+    post[static_cast<std::size_t>(l)] += onPost(f.mesh.p_FP[i]);
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::size_t n = f.planar.regions[k].count;
+    if (2 * pipe[k] > n) f.pipe_patches.push_back(static_cast<int>(k));
+    if (2 * post[k] > n) f.post_patches.push_back(static_cast<int>(k));
+  }
+  if (f.pipe_patches.size() < 3 || f.post_patches.empty()) return f;
+  // The last pipe patch joins at the end.
+  const int late = f.pipe_patches.back();
+  auto& q = f.quadrics;
+  q.region_of_planar.assign(np, -1);
+  q.regions.emplace_back();
+  const auto chain = [&](const std::vector<int>& patches, std::size_t end, double cost) {
+    for (std::size_t j = 1; j < end; ++j) q.history.push_back({patches[0], patches[j], cost});
+  };
+  chain(f.pipe_patches, f.pipe_patches.size() - 1, 1e-4);
+  chain(f.post_patches, f.post_patches.size(), 2e-4);
+  q.history.push_back({f.pipe_patches[0], f.post_patches[0], 5e-3});
+  q.history.push_back({f.pipe_patches[0], late, 1e-4});
+  for (const auto* set : {&f.pipe_patches, &f.post_patches}) {
+    for (const int k : *set) {
+      q.regions[0].planar_regions.push_back(k);
+      q.regions[0].count += f.planar.regions[static_cast<std::size_t>(k)].count;
+      q.region_of_planar[static_cast<std::size_t>(k)] = 0;
+    }
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    if (q.region_of_planar[k] >= 0) continue;
+    q.region_of_planar[k] = static_cast<int>(q.regions.size());
+    QuadricRegion single;
+    single.planar_regions = {static_cast<int>(k)};
+    single.count = f.planar.regions[k].count;
+    q.regions.push_back(single);
+  }
+  q.labels.assign(f.mesh.size(), -1);
+  for (std::size_t i = 0; i < f.mesh.size(); ++i) {
+    if (f.planar.labels[i] >= 0)
+      q.labels[i] = q.region_of_planar[static_cast<std::size_t>(f.planar.labels[i])];
+  }
+  return f;
+}
+
+TEST(MergeBackoff, TheCostliestMergeIsUndoneNotTheLast) {
+  MergedFixture f = pipeAndPostMergedByHand();
+  ASSERT_GE(f.pipe_patches.size(), 3u);
+  ASSERT_FALSE(f.post_patches.empty());
+  std::size_t pipe_points = 0, post_points = 0;
+  for (const int k : f.pipe_patches)
+    pipe_points += f.planar.regions[static_cast<std::size_t>(k)].count;
+  for (const int k : f.post_patches)
+    post_points += f.planar.regions[static_cast<std::size_t>(k)].count;
+  std::printf("%zu pipe patches (%zu points), %zu post patches (%zu points)\n",
+              f.pipe_patches.size(), pipe_points, f.post_patches.size(), post_points);
+  const std::size_t n_regions = f.quadrics.regions.size();
+  const auto step = undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 30, {});
+  ASSERT_TRUE(step.has_value());
+  EXPECT_EQ(step->region, 0);
+  EXPECT_EQ(step->new_region, static_cast<int>(n_regions));
+  EXPECT_DOUBLE_EQ(step->cost, 5e-3);
+  // The post's patches (the merge's drop side) left; the pipe's, the late one too, stayed.
+  EXPECT_EQ(step->split_points, post_points);
+  EXPECT_EQ(step->kept_points, pipe_points);
+  ASSERT_EQ(f.quadrics.regions.size(), n_regions + 1);
+  EXPECT_EQ(f.quadrics.regions[0].planar_regions.size(), f.pipe_patches.size());
+  EXPECT_EQ(f.quadrics.regions.back().planar_regions.size(), f.post_patches.size());
+  EXPECT_FALSE(f.quadrics.regions[0].flat) << "the pipe is curved";
+  for (std::size_t i = 0; i < f.mesh.size(); ++i) {
+    const int l = f.planar.labels[i];
+    if (l < 0) continue;
+    const bool post =
+        std::find(f.post_patches.begin(), f.post_patches.end(), l) != f.post_patches.end();
+    const bool pipe =
+        std::find(f.pipe_patches.begin(), f.pipe_patches.end(), l) != f.pipe_patches.end();
+    if (post) EXPECT_EQ(f.quadrics.labels[i], step->new_region) << "pixel " << i;
+    if (pipe) EXPECT_EQ(f.quadrics.labels[i], 0) << "pixel " << i;
+  }
+  // A region of one patch has no merge to undo.
+  const auto alone = undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics,
+                                               static_cast<int>(n_regions) - 1, 30, {});
+  EXPECT_FALSE(alone.has_value());
+}
+
+TEST(MergeBackoff, NoCutLeavingTwoLargeEnoughPartsChangesNothing) {
+  MergedFixture f = pipeAndPostMergedByHand();
+  ASSERT_FALSE(f.post_patches.empty());
+  const std::vector<int> before = f.quadrics.labels;
+  const std::size_t n_regions = f.quadrics.regions.size();
+  EXPECT_FALSE(undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 1000000, {}).has_value());
+  EXPECT_EQ(f.quadrics.labels, before);
+  EXPECT_EQ(f.quadrics.regions.size(), n_regions);
+  EXPECT_THROW(undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, -1, 30, {}), Error);
+  EXPECT_THROW(
+      undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, static_cast<int>(n_regions), 30, {}),
+      Error);
 }
 
 }  // namespace

@@ -41,6 +41,10 @@ struct ReconstructionParams {
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
+  /// Regions whose cylinder extraction rejected have their last quadric merges undone and are
+  /// extracted again (region_split.h, MergeBackoffParams): a tee's two pipes, or a pipe and
+  /// its post, joined by the quadric stage.
+  MergeBackoffParams merge_backoff;
   /// Regions whose cylinder extraction rejected are searched for a dominant cylinder, split
   /// off and extracted again (region_split.h): a pipe merged with its support post or the
   /// branch of its tee.
@@ -95,6 +99,9 @@ struct ModelResult {
   std::size_t planar_regions = 0;
   std::size_t quadric_regions = 0;
   std::vector<StageTiming> timings;
+  /// The quadric merges undone in regions whose cylinder was rejected, in order (empty when
+  /// none or disabled); only those kept, where a part came out as a curved primitive.
+  std::vector<MergeBackoff> merge_backoffs;
   /// The regions split by the consensus cylinder search (empty when none or disabled).
   std::vector<RegionSplit> region_splits;
   /// The cylinders merged from pieces of one object (empty when none or disabled).

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "artisan/modeling/extraction.h"
@@ -80,5 +81,47 @@ std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmenta
                                            const std::vector<int>& candidates,
                                            const RegionSplitParams& params,
                                            const ExtractionParams& extraction);
+
+/// Beyond the paper: walking a rejected quadric region's merges back. The quadric merge joins
+/// patches in order of E_T, and a union of two pipes at a tee, or of a pipe and the post under
+/// it, can stay within the threshold that a general quadric allows while no cylinder explains
+/// it. Its patches were joined one merge at a time (QuadricSegmentation::history); the
+/// costliest merge is the likeliest to have crossed from one object to another.
+/// reconstruct() undoes the costliest merge of each region whose cylinder extraction rejected
+/// (among those leaving two parts that can each hold a cylinder), extracts again, and goes on
+/// undoing merges of the parts that are still rejected, up to max_depth merges deep; where no
+/// part of a region comes out as a curved primitive the region is restored whole.
+struct MergeBackoffParams {
+  /// Off by default (measured below); `artisan model --merge-backoff`.
+  bool enabled = false;
+  /// A merge is undone only when each of its two parts holds at least this many points (one
+  /// must be able to hold a cylinder). Default 30 (ExtractionParams::min_cylinder_points). >= 1.
+  std::size_t min_part_points = 30;
+  /// Merges undone at most, counted down one branch of a region's merge tree. Default 4. >= 1.
+  int max_depth = 4;
+};
+
+/// One undone merge: the patches of quadric region `region` that its last merge had joined
+/// to it (the merge's `drop` side) now form region `new_region`.
+struct MergeBackoff {
+  int region = -1;
+  int new_region = -1;
+  std::size_t kept_points = 0;   ///< points left in `region`
+  std::size_t split_points = 0;  ///< points moved to `new_region`
+  double cost = 0.0;             ///< the undone merge's E_T (QuadricMerge::cost)
+};
+
+/// Undoes the costliest merge among the patches of quadric region `region` (per
+/// QuadricSegmentation::history) whose two sides hold at least `min_part_points` each: the
+/// patches that merge joined on (its `drop` side's set at that time) become a new region,
+/// appended to `quadrics` with its pixels relabelled; the rest, with what later merges added
+/// to either side, stays. Each part's `flat` is decided again (isFlatPatchSet). Returns
+/// std::nullopt when no merge qualifies (one patch, or no cut leaves two such parts). Throws
+/// artisan::Error when `region` is out of range or the labels do not match the mesh.
+std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
+                                                      const PlanarSegmentation& planar,
+                                                      QuadricSegmentation& quadrics, int region,
+                                                      std::size_t min_part_points,
+                                                      const QuadricSegmentationParams& params);
 
 }  // namespace artisan::modeling

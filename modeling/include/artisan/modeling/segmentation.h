@@ -97,16 +97,33 @@ struct QuadricRegion {
   bool flat = false;
 };
 
+/// One merge of the quadric graph: the patch sets rooted at planar regions `keep` and `drop`
+/// (union-find roots at the time) became one, `keep` its root, at link cost `cost` (E_T as
+/// queued). QuadricSegmentation::history holds them in merge order, so a region's merge tree
+/// can be walked back (backOffQuadricMerges).
+struct QuadricMerge {
+  int keep = -1;
+  int drop = -1;
+  double cost = 0.0;
+};
+
 struct QuadricSegmentation {
   std::vector<int> labels;  ///< quadric region per pixel, -1 where none
   std::vector<QuadricRegion> regions;
   std::vector<int> region_of_planar;  ///< quadric region of each planar region
   std::size_t merges = 0;
+  std::vector<QuadricMerge> history;  ///< every merge, in order (merges entries)
   std::size_t links_rejected_by_boundary = 0;
 };
 
 /// Merges the non-flat planar patches into quadric patches.
 QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentation& planar,
                                     const QuadricSegmentationParams& params);
+
+/// Whether the union of planar regions `patches` is a flat region as segmentQuadrics decides
+/// it (QuadricRegion::flat): every patch flat or too small for the quadric graph, and the
+/// union's plane RMS within params.flat_rms_sigma vertex sigmas.
+bool isFlatPatchSet(const GridMesh& mesh, const PlanarSegmentation& planar,
+                    const std::vector<int>& patches, const QuadricSegmentationParams& params);
 
 }  // namespace artisan::modeling
