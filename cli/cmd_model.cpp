@@ -212,7 +212,7 @@ void runModel(const ModelOptions& o) {
                                      {"new_region", b.new_region},
                                      {"kept_points", b.kept_points},
                                      {"split_points", b.split_points},
-                                     {"cost_m2", b.cost}});
+                                     {"error_reduction_m2", b.error_reduction_m2}});
     }
     for (const auto& s : result.region_splits) {
       j["region_splits"].push_back({{"region", s.region},
@@ -296,9 +296,9 @@ void runModel(const ModelOptions& o) {
   }
   for (const auto& b : result.merge_backoffs) {
     std::printf(
-        "region %d: quadric merge undone (E_T %.3g m^2), %zu points split off as region "
-        "%d, %zu left\n",
-        b.region, b.cost, b.split_points, b.new_region, b.kept_points);
+        "region %d: quadric merge undone (fit error %.3g m^2 lower apart), %zu points "
+        "split off as region %d, %zu left\n",
+        b.region, b.error_reduction_m2, b.split_points, b.new_region, b.kept_points);
   }
   for (const auto& s : result.region_splits) {
     std::printf(

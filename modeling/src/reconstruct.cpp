@@ -134,8 +134,8 @@ std::vector<MergeBackoff> backOffRejectedMerges(const GridMesh& mesh,
   for (int depth = 0; depth < bp.max_depth && !candidates.empty(); ++depth) {
     bool any = false;
     for (const int region : candidates) {
-      if (const auto step = undoCostliestQuadricMerge(mesh, planar, trial, region,
-                                                      bp.min_part_points, params.quadric)) {
+      if (const auto step = undoWorstQuadricMerge(mesh, planar, trial, region, bp.min_part_points,
+                                                  params.quadric)) {
         const int root = origin[static_cast<std::size_t>(region)];
         origin.push_back(root);
         walked[static_cast<std::size_t>(root)] = 1;
@@ -168,7 +168,7 @@ std::vector<MergeBackoff> backOffRejectedMerges(const GridMesh& mesh,
       continue;
     const int from = label_of[static_cast<std::size_t>(s.region)];
     const auto step =
-        undoCostliestQuadricMerge(mesh, planar, quadric, from, bp.min_part_points, params.quadric);
+        undoWorstQuadricMerge(mesh, planar, quadric, from, bp.min_part_points, params.quadric);
     ARTISAN_THROW_UNLESS(step.has_value(), "merge back-off: replay of region ", s.region,
                          " found no merge to undo");
     label_of[static_cast<std::size_t>(s.new_region)] = step->new_region;

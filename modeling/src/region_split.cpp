@@ -242,11 +242,11 @@ std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmenta
   return splits;
 }
 
-std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
-                                                      const PlanarSegmentation& planar,
-                                                      QuadricSegmentation& quadrics, int region,
-                                                      std::size_t min_part_points,
-                                                      const QuadricSegmentationParams& params) {
+std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
+                                                  const PlanarSegmentation& planar,
+                                                  QuadricSegmentation& quadrics, int region,
+                                                  std::size_t min_part_points,
+                                                  const QuadricSegmentationParams& params) {
   ARTISAN_THROW_UNLESS(region >= 0 && static_cast<std::size_t>(region) < quadrics.regions.size(),
                        "merge back-off: region ", region, " out of range (",
                        quadrics.regions.size(), " regions)");
@@ -275,18 +275,75 @@ std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
   }
   std::size_t total = 0;
   for (const int k : whole.planar_regions) total += size[k];
-  // The costliest merge whose two sides could each hold a cylinder: where two objects' patches
-  // were joined, the union fitted worst.
+  // Each patch's quadric moments in a frame of the region's own (centroid, RMS spread), as
+  // segmentQuadrics accumulates them, for the error of any union of patches.
+  std::unordered_map<int, std::size_t> slot;
+  for (std::size_t j = 0; j < whole.planar_regions.size(); ++j) slot[whole.planar_regions[j]] = j;
+  MomentFrame frame;
+  {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double count = 0;
+    for (std::size_t i = 0; i < mesh.size(); ++i) {
+      const int l = planar.labels[i];
+      if (l < 0 || slot.count(l) == 0) continue;
+      sum += mesh.p_FP[i];
+      count += 1;
+    }
+    if (count > 0) frame.origin_F = sum / count;
+    double ss = 0;
+    for (std::size_t i = 0; i < mesh.size(); ++i) {
+      const int l = planar.labels[i];
+      if (l >= 0 && slot.count(l) != 0) ss += (mesh.p_FP[i] - frame.origin_F).squaredNorm();
+    }
+    frame.scale_m = count > 0 ? std::max(std::sqrt(ss / count), 1e-6) : 1.0;
+  }
+  std::vector<QuadricMoments> moments(whole.planar_regions.size());
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int l = planar.labels[i];
+    if (l < 0) continue;
+    const auto it = slot.find(l);
+    if (it != slot.end()) moments[it->second].add(frame.toLocal(mesh.p_FP[i]), mesh.weight(i));
+  }
+  // The error of a union of patches as segmentQuadrics scores it: one patch's is its plane's.
+  const auto errorOf = [&](const std::vector<int>& patches) {
+    if (patches.size() == 1 && params.normalization == QuadricNormalization::kTaubin)
+      return planar.regions[static_cast<std::size_t>(patches.front())].plane.sum_sq_m2;
+    QuadricMoments sum;
+    for (const int k : patches) sum += moments[slot[k]];
+    return sum.fitError(frame, params.normalization);
+  };
+  const double whole_error = errorOf(whole.planar_regions);
+  // The merge whose undoing lowers the fit error most, of those leaving two parts that can
+  // each hold a cylinder: where two objects' patches were joined, their union fits worst
+  // against the two parts. (The queue's own cost of a merge is no guide here: it is relative
+  // to the parts' errors at the time, and a big region's merges can come out cheap.)
   std::ptrdiff_t chosen = -1;
+  double best_drop = 0.0;
+  std::unordered_map<int, std::vector<int>> members;
+  for (const int k : whole.planar_regions) members[k] = {k};
   for (std::size_t m = 0; m < merges.size(); ++m) {
     const int keep = root(merges[m]->keep);
     const int drop = root(merges[m]->drop);
     const std::size_t side = size[drop];
-    if (side >= min_part_points && total - side >= min_part_points &&
-        (chosen < 0 || merges[m]->cost > merges[static_cast<std::size_t>(chosen)]->cost))
-      chosen = static_cast<std::ptrdiff_t>(m);
+    if (side >= min_part_points && total - side >= min_part_points) {
+      std::vector<int> rest;
+      std::vector<char> in_side(whole.planar_regions.size(), 0);
+      for (const int k : members[drop]) in_side[slot[k]] = 1;
+      for (const int k : whole.planar_regions) {
+        if (in_side[slot[k]] == 0) rest.push_back(k);
+      }
+      const double reduction = whole_error - errorOf(members[drop]) - errorOf(rest);
+      if (chosen < 0 || reduction > best_drop) {
+        chosen = static_cast<std::ptrdiff_t>(m);
+        best_drop = reduction;
+      }
+    }
     parent[drop] = keep;
     size[keep] += side;
+    auto& into = members[keep];
+    const auto& from = members[drop];
+    into.insert(into.end(), from.begin(), from.end());
+    members.erase(drop);
   }
   if (chosen < 0) return std::nullopt;
   const QuadricMerge& undone = *merges[static_cast<std::size_t>(chosen)];
@@ -320,7 +377,7 @@ std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
   }
   const QuadricRegion& kept_region = quadrics.regions[static_cast<std::size_t>(region)];
   return MergeBackoff{region, new_label, kept_region.count, quadrics.regions.back().count,
-                      undone.cost};
+                      best_drop};
 }
 
 }  // namespace artisan::modeling

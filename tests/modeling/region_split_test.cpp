@@ -150,9 +150,9 @@ TEST(RegionSplit, BadParamsAndLabelsAreErrors) {
 }
 
 /// The planar segmentation of the pipe-on-a-post scan, and a quadric segmentation made by hand
-/// from it: region 0 joins the pipe's patches (cheap merges), then the post's, then the two
-/// sets (the costliest merge), then one more small pipe patch (cheap again, so the last merge
-/// is not the costliest). Every other patch is a region of its own.
+/// from it: region 0 joins the pipe's patches, then the post's, then the two sets, then one
+/// more pipe patch (so the last merge is not the one between the objects). Every other patch
+/// is a region of its own.
 struct MergedFixture {
   GridMesh mesh;
   PlanarSegmentation planar;
@@ -217,7 +217,7 @@ MergedFixture pipeAndPostMergedByHand() {
   return f;
 }
 
-TEST(MergeBackoff, TheCostliestMergeIsUndoneNotTheLast) {
+TEST(MergeBackoff, TheMergeThatJoinedTwoObjectsIsUndoneNotTheLast) {
   MergedFixture f = pipeAndPostMergedByHand();
   ASSERT_GE(f.pipe_patches.size(), 3u);
   ASSERT_FALSE(f.post_patches.empty());
@@ -229,11 +229,11 @@ TEST(MergeBackoff, TheCostliestMergeIsUndoneNotTheLast) {
   std::printf("%zu pipe patches (%zu points), %zu post patches (%zu points)\n",
               f.pipe_patches.size(), pipe_points, f.post_patches.size(), post_points);
   const std::size_t n_regions = f.quadrics.regions.size();
-  const auto step = undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 30, {});
+  const auto step = undoWorstQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 30, {});
   ASSERT_TRUE(step.has_value());
   EXPECT_EQ(step->region, 0);
   EXPECT_EQ(step->new_region, static_cast<int>(n_regions));
-  EXPECT_DOUBLE_EQ(step->cost, 5e-3);
+  EXPECT_GT(step->error_reduction_m2, 0.0);
   // The post's patches (the merge's drop side) left; the pipe's, the late one too, stayed.
   EXPECT_EQ(step->split_points, post_points);
   EXPECT_EQ(step->kept_points, pipe_points);
@@ -252,8 +252,8 @@ TEST(MergeBackoff, TheCostliestMergeIsUndoneNotTheLast) {
     if (pipe) EXPECT_EQ(f.quadrics.labels[i], 0) << "pixel " << i;
   }
   // A region of one patch has no merge to undo.
-  const auto alone = undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics,
-                                               static_cast<int>(n_regions) - 1, 30, {});
+  const auto alone =
+      undoWorstQuadricMerge(f.mesh, f.planar, f.quadrics, static_cast<int>(n_regions) - 1, 30, {});
   EXPECT_FALSE(alone.has_value());
 }
 
@@ -262,12 +262,12 @@ TEST(MergeBackoff, NoCutLeavingTwoLargeEnoughPartsChangesNothing) {
   ASSERT_FALSE(f.post_patches.empty());
   const std::vector<int> before = f.quadrics.labels;
   const std::size_t n_regions = f.quadrics.regions.size();
-  EXPECT_FALSE(undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 1000000, {}).has_value());
+  EXPECT_FALSE(undoWorstQuadricMerge(f.mesh, f.planar, f.quadrics, 0, 1000000, {}).has_value());
   EXPECT_EQ(f.quadrics.labels, before);
   EXPECT_EQ(f.quadrics.regions.size(), n_regions);
-  EXPECT_THROW(undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, -1, 30, {}), Error);
+  EXPECT_THROW(undoWorstQuadricMerge(f.mesh, f.planar, f.quadrics, -1, 30, {}), Error);
   EXPECT_THROW(
-      undoCostliestQuadricMerge(f.mesh, f.planar, f.quadrics, static_cast<int>(n_regions), 30, {}),
+      undoWorstQuadricMerge(f.mesh, f.planar, f.quadrics, static_cast<int>(n_regions), 30, {}),
       Error);
 }
 

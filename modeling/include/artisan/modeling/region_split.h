@@ -85,12 +85,13 @@ std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmenta
 /// Beyond the paper: walking a rejected quadric region's merges back. The quadric merge joins
 /// patches in order of E_T, and a union of two pipes at a tee, or of a pipe and the post under
 /// it, can stay within the threshold that a general quadric allows while no cylinder explains
-/// it. Its patches were joined one merge at a time (QuadricSegmentation::history); the
-/// costliest merge is the likeliest to have crossed from one object to another.
-/// reconstruct() undoes the costliest merge of each region whose cylinder extraction rejected
-/// (among those leaving two parts that can each hold a cylinder), extracts again, and goes on
-/// undoing merges of the parts that are still rejected, up to max_depth merges deep; where no
-/// part of a region comes out as a curved primitive the region is restored whole.
+/// it. Its patches were joined one merge at a time (QuadricSegmentation::history), and the
+/// merge that crossed from one object to another is the one whose two sides fit far better
+/// apart than together. reconstruct() undoes that merge in each region whose cylinder
+/// extraction rejected (among the merges leaving two parts that can each hold a cylinder),
+/// extracts again, and goes on undoing merges of the parts that are still rejected, up to
+/// max_depth merges deep; where no part of a region comes out as a curved primitive the region
+/// is restored whole.
 struct MergeBackoffParams {
   /// Off by default (measured below); `artisan model --merge-backoff`.
   bool enabled = false;
@@ -108,20 +109,24 @@ struct MergeBackoff {
   int new_region = -1;
   std::size_t kept_points = 0;   ///< points left in `region`
   std::size_t split_points = 0;  ///< points moved to `new_region`
-  double cost = 0.0;             ///< the undone merge's E_T (QuadricMerge::cost)
+  /// E(region) - E(kept) - E(split) before the split, m^2 (undoWorstQuadricMerge's E).
+  double error_reduction_m2 = 0.0;
 };
 
-/// Undoes the costliest merge among the patches of quadric region `region` (per
-/// QuadricSegmentation::history) whose two sides hold at least `min_part_points` each: the
-/// patches that merge joined on (its `drop` side's set at that time) become a new region,
-/// appended to `quadrics` with its pixels relabelled; the rest, with what later merges added
-/// to either side, stays. Each part's `flat` is decided again (isFlatPatchSet). Returns
-/// std::nullopt when no merge qualifies (one patch, or no cut leaves two such parts). Throws
-/// artisan::Error when `region` is out of range or the labels do not match the mesh.
-std::optional<MergeBackoff> undoCostliestQuadricMerge(const GridMesh& mesh,
-                                                      const PlanarSegmentation& planar,
-                                                      QuadricSegmentation& quadrics, int region,
-                                                      std::size_t min_part_points,
-                                                      const QuadricSegmentationParams& params);
+/// Undoes the merge among the patches of quadric region `region` (per
+/// QuadricSegmentation::history) whose undoing lowers the fit error most: of the merges whose
+/// two sides hold at least `min_part_points` each, the one for which E(region) - E(side) -
+/// E(rest) is largest, E the error segmentQuadrics scores a patch set by (a Taubin quadric's,
+/// a single patch's plane's). The patches that merge joined on (its `drop` side's set at that
+/// time) become a new region, appended to `quadrics` with its pixels relabelled; the rest, with
+/// what later merges added to either side, stays. Each part's `flat` is decided again
+/// (isFlatPatchSet). Returns std::nullopt when no merge qualifies (one patch, or no cut leaves
+/// two such parts). Throws artisan::Error when `region` is out of range or the labels do not
+/// match the mesh.
+std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
+                                                  const PlanarSegmentation& planar,
+                                                  QuadricSegmentation& quadrics, int region,
+                                                  std::size_t min_part_points,
+                                                  const QuadricSegmentationParams& params);
 
 }  // namespace artisan::modeling
