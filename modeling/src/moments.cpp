@@ -241,12 +241,11 @@ QuadricFit fitQuadric(const std::vector<Eigen::Vector3d>& points_F,
                       QuadricNormalization normalization) {
   const std::size_t n = points_F.size();
   if (n < 9) return {};
-  MomentFrame frame;
-  for (const auto& p : points_F) frame.origin_F += p;
-  frame.origin_F /= static_cast<double>(n);
-  double ss = 0;
-  for (const auto& p : points_F) ss += (p - frame.origin_F).squaredNorm();
-  frame.scale_m = std::max(std::sqrt(ss / static_cast<double>(n)), 1e-9);
+  const MomentFrame frame = centredFrame(
+      [&](const auto& f) {
+        for (const auto& p : points_F) f(p);
+      },
+      1e-9);
   QuadricMoments qm;
   for (const auto& p : points_F) qm.add(frame.toLocal(p));
   return qm.fit(frame, normalization);

@@ -279,24 +279,12 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
   // segmentQuadrics accumulates them, for the error of any union of patches.
   std::unordered_map<int, std::size_t> slot;
   for (std::size_t j = 0; j < whole.planar_regions.size(); ++j) slot[whole.planar_regions[j]] = j;
-  MomentFrame frame;
-  {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double count = 0;
+  const MomentFrame frame = centredFrame([&](const auto& f) {
     for (std::size_t i = 0; i < mesh.size(); ++i) {
       const int l = planar.labels[i];
-      if (l < 0 || slot.count(l) == 0) continue;
-      sum += mesh.p_FP[i];
-      count += 1;
+      if (l >= 0 && slot.count(l) != 0) f(mesh.p_FP[i]);
     }
-    if (count > 0) frame.origin_F = sum / count;
-    double ss = 0;
-    for (std::size_t i = 0; i < mesh.size(); ++i) {
-      const int l = planar.labels[i];
-      if (l >= 0 && slot.count(l) != 0) ss += (mesh.p_FP[i] - frame.origin_F).squaredNorm();
-    }
-    frame.scale_m = count > 0 ? std::max(std::sqrt(ss / count), 1e-6) : 1.0;
-  }
+  });
   std::vector<QuadricMoments> moments(whole.planar_regions.size());
   for (std::size_t i = 0; i < mesh.size(); ++i) {
     const int l = planar.labels[i];

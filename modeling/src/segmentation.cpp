@@ -810,23 +810,11 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
   const double flat_sigma_m = flatSigma(mesh);
 
   // Shared moment frame: centroid and RMS extent of all vertices.
-  MomentFrame frame;
-  {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double count = 0;
+  const MomentFrame frame = centredFrame([&](const auto& f) {
     for (std::size_t i = 0; i < n; ++i) {
-      if (mesh.vertex(i)) {
-        sum += mesh.p_FP[i];
-        count += 1;
-      }
+      if (mesh.vertex(i)) f(mesh.p_FP[i]);
     }
-    if (count > 0) frame.origin_F = sum / count;
-    double ss = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (mesh.vertex(i)) ss += (mesh.p_FP[i] - frame.origin_F).squaredNorm();
-    }
-    frame.scale_m = count > 0 ? std::max(std::sqrt(ss / count), 1e-6) : 1.0;
-  }
+  });
 
   std::vector<QuadricMoments> qm(static_cast<std::size_t>(np));
   // The image's v (GridMesh::waviness_m2) even where the mesh has a per-vertex one

@@ -8,6 +8,8 @@
 /// every region of one segmentation shares, so degree-4 sums stay well conditioned.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace artisan::modeling {
@@ -20,6 +22,26 @@ struct MomentFrame {
     return (p_F - origin_F) / scale_m;
   }
 };
+
+/// The frame centred on a point set's centroid and scaled by the points' RMS distance from it
+/// (at least `min_scale_m`; origin 0 and scale 1 for no points): the conditioning frame of the
+/// quadric moments. `for_each_point(f)` calls f(p_F) once per point, and is called twice.
+template <typename ForEachPoint>
+MomentFrame centredFrame(const ForEachPoint& for_each_point, double min_scale_m = 1e-6) {
+  MomentFrame frame;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double count = 0;
+  for_each_point([&](const Eigen::Vector3d& p_F) {
+    sum += p_F;
+    count += 1;
+  });
+  if (count == 0) return frame;
+  frame.origin_F = sum / count;
+  double ss = 0;
+  for_each_point([&](const Eigen::Vector3d& p_F) { ss += (p_F - frame.origin_F).squaredNorm(); });
+  frame.scale_m = std::max(std::sqrt(ss / count), min_scale_m);
+  return frame;
+}
 
 /// A least-squares plane: unit normal n and offset d with n.p = d, in frame F.
 struct PlaneFit {
