@@ -207,6 +207,7 @@ void runModel(const ModelOptions& o) {
     if (written.contains("joints")) j["joints"] = written["joints"];
     if (written.contains("valves")) j["valves"] = written["valves"];
     j["pipe_runs"] = modeling::pipeRuns(world.joints);
+    if (!result.merge_backoffs.empty()) j["merge_backoff_joins"] = result.merge_backoff_joins;
     for (const auto& b : result.merge_backoffs) {
       j["merge_backoffs"].push_back({{"region", b.region},
                                      {"new_region", b.new_region},
@@ -296,9 +297,13 @@ void runModel(const ModelOptions& o) {
   }
   for (const auto& b : result.merge_backoffs) {
     std::printf(
-        "region %d: quadric merge undone (fit error %.3g m^2 lower apart), %zu points "
-        "split off as region %d, %zu left\n",
+        "region %d: quadric merge undone (union's fit error minus the parts' %+.3g m^2), %zu "
+        "points split off as region %d, %zu left\n",
         b.region, b.error_reduction_m2, b.split_points, b.new_region, b.kept_points);
+  }
+  if (result.merge_backoff_joins > 0) {
+    std::printf("%zu pair(s) of those parts joined again into one curved region\n",
+                result.merge_backoff_joins);
   }
   for (const auto& s : result.region_splits) {
     std::printf(

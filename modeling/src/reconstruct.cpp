@@ -7,6 +7,7 @@
 #include <cmath>
 #include <ctime>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -113,16 +114,16 @@ std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size
 /// MergeBackoffParams: undoes merges of rejected regions on a trial copy of `quadric`, depth
 /// by depth, and applies to `quadric` only the back-offs of regions where some part came out
 /// curved. Returns those, in the order applied.
-std::vector<MergeBackoff> backOffRejectedMerges(const GridMesh& mesh,
-                                                const PlanarSegmentation& planar,
-                                                QuadricSegmentation& quadric,
-                                                const Extraction& extraction,
-                                                const ReconstructionParams& params,
-                                                const RangeImage& averaged, double sigma_m) {
+std::vector<MergeBackoff> backOffRejectedMerges(
+    const GridMesh& mesh, const PlanarSegmentation& planar, QuadricSegmentation& quadric,
+    const Extraction& extraction, const ReconstructionParams& params, const RangeImage& averaged,
+    double sigma_m, std::size_t& joins) {
   const MergeBackoffParams& bp = params.merge_backoff;
-  ARTISAN_THROW_UNLESS(bp.min_part_points >= 1 && bp.max_depth >= 1,
-                       "merge back-off: need min_part_points >= 1 and max_depth >= 1, got ",
-                       bp.min_part_points, ", ", bp.max_depth);
+  joins = 0;
+  ARTISAN_THROW_UNLESS(bp.min_part_points >= 1 && bp.max_depth >= 1 && bp.max_regroup_probes >= 0,
+                       "merge back-off: need min_part_points >= 1, max_depth >= 1 and "
+                       "max_regroup_probes >= 0, got ",
+                       bp.min_part_points, ", ", bp.max_depth, ", ", bp.max_regroup_probes);
   QuadricSegmentation trial = quadric;
   std::vector<int> origin(trial.regions.size());
   std::iota(origin.begin(), origin.end(), 0);
@@ -153,27 +154,164 @@ std::vector<MergeBackoff> backOffRejectedMerges(const GridMesh& mesh,
     }
   }
   if (steps.empty()) return {};
-  std::vector<char> success(quadric.regions.size(), 0);
-  for (const Primitive& p : latest.primitives) {
-    if (p.region >= 0 && curved(p))
-      success[static_cast<std::size_t>(origin[static_cast<std::size_t>(p.region)])] = 1;
+  const std::size_t n_original = quadric.regions.size();
+  // Origins whose parts were joined again are one group (union-find over the origins).
+  std::vector<int> group(n_original);
+  std::iota(group.begin(), group.end(), 0);
+  const auto groupOf = [&](int o) {
+    while (group[static_cast<std::size_t>(o)] != o)
+      o = group[static_cast<std::size_t>(o)] =
+          group[static_cast<std::size_t>(group[static_cast<std::size_t>(o)])];
+    return o;
+  };
+  const auto hasCurved = [](const Extraction& e, std::size_t n_regions) {
+    std::vector<char> out(n_regions, 0);
+    for (const Primitive& p : e.primitives) {
+      if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
+        out[static_cast<std::size_t>(p.region)] = 1;
+    }
+    return out;
+  };
+  bool any_regroup = false;
+  if (bp.max_regroup_probes > 0) {
+    // Parts that are still no curved primitive, joined pairwise through the mesh: a pipe that
+    // the planar stage cut lengthwise into strips, each strip merged with a neighbour (a
+    // tee's branch, a post) before the two strips met, comes back only when its strips are
+    // tried together.
+    const std::vector<char> curved_now = hasCurved(latest, trial.regions.size());
+    std::vector<char> part(trial.regions.size(), 0);
+    for (std::size_t r = 0; r < trial.regions.size(); ++r) {
+      part[r] = walked[static_cast<std::size_t>(origin[r])] != 0 && curved_now[r] == 0 &&
+                trial.regions[r].count >= bp.min_part_points;
+    }
+    std::map<std::pair<int, int>, std::size_t> shared;
+    for (std::size_t i = 0; i < mesh.size(); ++i) {
+      const int li = trial.labels[i];
+      if (li < 0 || part[static_cast<std::size_t>(li)] == 0) continue;
+      const int row = static_cast<int>(i) / mesh.width;
+      const int col = static_cast<int>(i) % mesh.width;
+      for (int k = 0; k < 4; ++k) {
+        if (!mesh.linked(i, k)) continue;
+        const int lj = trial.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
+        if (lj < 0 || lj == li || part[static_cast<std::size_t>(lj)] == 0) continue;
+        ++shared[{std::min(li, lj), std::max(li, lj)}];
+      }
+    }
+    std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
+    for (const auto& [key, edges] : shared) {
+      if (edges >= params.quadric.min_boundary_edges) pairs.push_back({edges, key});
+    }
+    std::sort(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) {
+      return x.first > y.first || (x.first == y.first && x.second < y.second);
+    });
+    int probes = 0;
+    for (const auto& [edges, key] : pairs) {
+      const auto [a, b] = key;
+      if (part[static_cast<std::size_t>(a)] == 0 || part[static_cast<std::size_t>(b)] == 0)
+        continue;
+      if (probes++ >= bp.max_regroup_probes) break;
+      // The union judged as extraction would judge it, among its neighbours only (the
+      // fillet test looks at the planes beside a cylinder); the rest of the image unlabelled.
+      std::vector<char> context(trial.regions.size(), 0);
+      context[static_cast<std::size_t>(a)] = context[static_cast<std::size_t>(b)] = 1;
+      for (std::size_t i = 0; i < mesh.size(); ++i) {
+        const int l = trial.labels[i];
+        if (l != a && l != b) continue;
+        const int row = static_cast<int>(i) / mesh.width;
+        const int col = static_cast<int>(i) % mesh.width;
+        for (int k = 0; k < 8; ++k) {
+          if (!mesh.linked(i, k)) continue;
+          const int n = trial.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
+          if (n >= 0) context[static_cast<std::size_t>(n)] = 1;
+        }
+      }
+      QuadricSegmentation probe;
+      probe.regions = trial.regions;
+      probe.labels.resize(mesh.size());
+      for (std::size_t i = 0; i < mesh.size(); ++i) {
+        const int l = trial.labels[i];
+        probe.labels[i] = l < 0 || context[static_cast<std::size_t>(l)] == 0 ? -1 : l == b ? a : l;
+      }
+      QuadricRegion& into = probe.regions[static_cast<std::size_t>(a)];
+      const QuadricRegion& from = probe.regions[static_cast<std::size_t>(b)];
+      into.planar_regions.insert(into.planar_regions.end(), from.planar_regions.begin(),
+                                 from.planar_regions.end());
+      into.count += from.count;
+      into.flat = false;
+      const Extraction e = extractPrimitives(mesh, probe, params.extraction, &averaged, sigma_m);
+      if (hasCurved(e, probe.regions.size())[static_cast<std::size_t>(a)] == 0) continue;
+      // Joined: b's patches and pixels are a's now.
+      QuadricRegion& joined = trial.regions[static_cast<std::size_t>(a)];
+      QuadricRegion& gone = trial.regions[static_cast<std::size_t>(b)];
+      for (const int k : gone.planar_regions)
+        trial.region_of_planar[static_cast<std::size_t>(k)] = a;
+      joined.planar_regions.insert(joined.planar_regions.end(), gone.planar_regions.begin(),
+                                   gone.planar_regions.end());
+      joined.count += gone.count;
+      joined.flat = false;
+      gone = QuadricRegion{};
+      for (int& l : trial.labels) {
+        if (l == b) l = a;
+      }
+      any_regroup = true;
+      ++joins;
+      part[static_cast<std::size_t>(a)] = 0;
+      part[static_cast<std::size_t>(b)] = 0;
+      group[static_cast<std::size_t>(groupOf(origin[static_cast<std::size_t>(b)]))] =
+          groupOf(origin[static_cast<std::size_t>(a)]);
+    }
   }
-  // Replay the successful regions' steps on `quadric`, where the new labels differ.
-  std::vector<int> label_of(trial.regions.size(), -1);
-  std::iota(label_of.begin(),
-            label_of.begin() + static_cast<std::ptrdiff_t>(quadric.regions.size()), 0);
+  if (any_regroup) latest = extractPrimitives(mesh, trial, params.extraction, &averaged, sigma_m);
+  std::vector<char> success(n_original, 0);
+  {
+    const std::vector<char> curved_final = hasCurved(latest, trial.regions.size());
+    for (std::size_t r = 0; r < trial.regions.size(); ++r) {
+      if (curved_final[r] != 0) success[static_cast<std::size_t>(groupOf(origin[r]))] = 1;
+    }
+  }
+  // Regions of unsuccessful origins go back whole, into their origin's label.
+  for (std::size_t r = n_original; r < trial.regions.size(); ++r) {
+    const int o = origin[r];
+    if (success[static_cast<std::size_t>(groupOf(o))] != 0) continue;
+    QuadricRegion& into = trial.regions[static_cast<std::size_t>(o)];
+    QuadricRegion& from = trial.regions[r];
+    for (const int k : from.planar_regions) trial.region_of_planar[static_cast<std::size_t>(k)] = o;
+    into.planar_regions.insert(into.planar_regions.end(), from.planar_regions.begin(),
+                               from.planar_regions.end());
+    into.count += from.count;
+    from = QuadricRegion{};
+    for (int& l : trial.labels) {
+      if (l == static_cast<int>(r)) l = o;
+    }
+  }
+  for (std::size_t o = 0; o < n_original; ++o) {
+    if (success[static_cast<std::size_t>(groupOf(static_cast<int>(o)))] == 0)
+      trial.regions[o].flat = quadric.regions[o].flat;
+  }
+  // Drop the regions left empty; labels are renumbered in order.
+  std::vector<int> new_label(trial.regions.size(), -1);
+  std::vector<QuadricRegion> kept;
+  for (std::size_t r = 0; r < trial.regions.size(); ++r) {
+    if (trial.regions[r].planar_regions.empty() && r >= n_original) continue;
+    new_label[r] = static_cast<int>(kept.size());
+    kept.push_back(std::move(trial.regions[r]));
+  }
+  trial.regions = std::move(kept);
+  for (int& l : trial.labels) {
+    if (l >= 0) l = new_label[static_cast<std::size_t>(l)];
+  }
+  for (int& l : trial.region_of_planar) {
+    if (l >= 0) l = new_label[static_cast<std::size_t>(l)];
+  }
   std::vector<MergeBackoff> applied;
-  for (const MergeBackoff& s : steps) {
-    if (success[static_cast<std::size_t>(origin[static_cast<std::size_t>(s.region)])] == 0)
+  for (MergeBackoff s : steps) {
+    if (success[static_cast<std::size_t>(groupOf(origin[static_cast<std::size_t>(s.region)]))] == 0)
       continue;
-    const int from = label_of[static_cast<std::size_t>(s.region)];
-    const auto step =
-        undoWorstQuadricMerge(mesh, planar, quadric, from, bp.min_part_points, params.quadric);
-    ARTISAN_THROW_UNLESS(step.has_value(), "merge back-off: replay of region ", s.region,
-                         " found no merge to undo");
-    label_of[static_cast<std::size_t>(s.new_region)] = step->new_region;
-    applied.push_back(*step);
+    s.region = new_label[static_cast<std::size_t>(s.region)];
+    s.new_region = new_label[static_cast<std::size_t>(s.new_region)];
+    applied.push_back(s);
   }
+  quadric = std::move(trial);
   return applied;
 }
 
@@ -235,8 +373,8 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   out.timings.push_back(clock.lap("primitive extraction"));
   throwIfCancelled("modeling (after primitive extraction)");
   if (params.merge_backoff.enabled) {
-    out.merge_backoffs =
-        backOffRejectedMerges(out.mesh, planar, quadric, extraction, params, averaged, out.sigma_m);
+    out.merge_backoffs = backOffRejectedMerges(out.mesh, planar, quadric, extraction, params,
+                                               averaged, out.sigma_m, out.merge_backoff_joins);
     if (!out.merge_backoffs.empty()) {
       extraction = extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
     }

@@ -102,6 +102,9 @@ struct ModelResult {
   /// The quadric merges undone in regions whose cylinder was rejected, in order (empty when
   /// none or disabled); only those kept, where a part came out as a curved primitive.
   std::vector<MergeBackoff> merge_backoffs;
+  /// Pairs of those parts joined again into one region whose union came out curved
+  /// (MergeBackoffParams::max_regroup_probes).
+  std::size_t merge_backoff_joins = 0;
   /// The regions split by the consensus cylinder search (empty when none or disabled).
   std::vector<RegionSplit> region_splits;
   /// The cylinders merged from pieces of one object (empty when none or disabled).

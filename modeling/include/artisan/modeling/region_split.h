@@ -90,8 +90,9 @@ std::vector<RegionSplit> splitMixedRegions(const GridMesh& mesh, QuadricSegmenta
 /// apart than together. reconstruct() undoes that merge in each region whose cylinder
 /// extraction rejected (among the merges leaving two parts that can each hold a cylinder),
 /// extracts again, and goes on undoing merges of the parts that are still rejected, up to
-/// max_depth merges deep; where no part of a region comes out as a curved primitive the region
-/// is restored whole.
+/// max_depth merges deep. Then the parts that are still not curved are tried pairwise
+/// together (max_regroup_probes). Where no part of a region (or of the regions its parts were
+/// joined with) comes out as a curved primitive, the region is restored whole.
 struct MergeBackoffParams {
   /// Off by default (measured below); `artisan model --merge-backoff`.
   bool enabled = false;
@@ -100,6 +101,13 @@ struct MergeBackoffParams {
   std::size_t min_part_points = 30;
   /// Merges undone at most, counted down one branch of a region's merge tree. Default 4. >= 1.
   int max_depth = 4;
+  /// After the walk, the parts that are still no curved primitive are tried pairwise as one
+  /// region (neighbours through the mesh, longest shared boundary first, at most this many
+  /// extractions); a pair is joined where the union comes out curved. A pipe that the planar
+  /// stage cut lengthwise into strips, each strip merged with something else (the testbed's
+  /// B: its top with the tee's branch, its bottom with the posts), comes back only so.
+  /// 0 turns it off. Default 16. >= 0.
+  int max_regroup_probes = 16;
 };
 
 /// One undone merge: the patches of quadric region `region` that its last merge had joined
