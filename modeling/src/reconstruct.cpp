@@ -111,6 +111,38 @@ std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size
   return out;
 }
 
+/// extractPrimitives on the regions flagged in `focus` and their mesh neighbours only (the
+/// fillet test looks at the planes beside a cylinder), the rest of the image unlabelled: the
+/// flagged regions come out as a whole-image extraction makes them (primitive ids aside), at a
+/// fraction of its cost.
+Extraction extractAmong(const GridMesh& mesh, const QuadricSegmentation& seg,
+                        const std::vector<char>& focus, const ExtractionParams& params,
+                        const RangeImage& averaged, double sigma_m) {
+  std::vector<char> context = focus;
+  context.resize(seg.regions.size(), 0);
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int l = seg.labels[i];
+    if (l < 0 || focus.size() <= static_cast<std::size_t>(l) ||
+        focus[static_cast<std::size_t>(l)] == 0)
+      continue;
+    const int row = static_cast<int>(i) / mesh.width;
+    const int col = static_cast<int>(i) % mesh.width;
+    for (int k = 0; k < 8; ++k) {
+      if (!mesh.linked(i, k)) continue;
+      const int n = seg.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
+      if (n >= 0) context[static_cast<std::size_t>(n)] = 1;
+    }
+  }
+  QuadricSegmentation probe;
+  probe.regions = seg.regions;
+  probe.labels.resize(seg.labels.size());
+  for (std::size_t i = 0; i < seg.labels.size(); ++i) {
+    const int l = seg.labels[i];
+    probe.labels[i] = l >= 0 && context[static_cast<std::size_t>(l)] != 0 ? l : -1;
+  }
+  return extractPrimitives(mesh, probe, params, &averaged, sigma_m);
+}
+
 /// MergeBackoffParams: undoes merges of rejected regions on a trial copy of `quadric`, depth
 /// by depth, and applies to `quadric` only the back-offs of regions where some part came out
 /// curved. Returns those, in the order applied.
@@ -145,7 +177,10 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       }
     }
     if (!any) break;
-    latest = extractPrimitives(mesh, trial, params.extraction, &averaged, sigma_m);
+    std::vector<char> focus(trial.regions.size(), 0);
+    for (std::size_t r = 0; r < trial.regions.size(); ++r)
+      focus[r] = walked[static_cast<std::size_t>(origin[r])];
+    latest = extractAmong(mesh, trial, focus, params.extraction, averaged, sigma_m);
     candidates.clear();
     for (const int r :
          rejectedCylinderRegions(latest, trial.regions.size(), 2 * bp.min_part_points)) {
@@ -210,27 +245,10 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       if (part[static_cast<std::size_t>(a)] == 0 || part[static_cast<std::size_t>(b)] == 0)
         continue;
       if (probes++ >= bp.max_regroup_probes) break;
-      // The union judged as extraction would judge it, among its neighbours only (the
-      // fillet test looks at the planes beside a cylinder); the rest of the image unlabelled.
-      std::vector<char> context(trial.regions.size(), 0);
-      context[static_cast<std::size_t>(a)] = context[static_cast<std::size_t>(b)] = 1;
-      for (std::size_t i = 0; i < mesh.size(); ++i) {
-        const int l = trial.labels[i];
-        if (l != a && l != b) continue;
-        const int row = static_cast<int>(i) / mesh.width;
-        const int col = static_cast<int>(i) % mesh.width;
-        for (int k = 0; k < 8; ++k) {
-          if (!mesh.linked(i, k)) continue;
-          const int n = trial.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
-          if (n >= 0) context[static_cast<std::size_t>(n)] = 1;
-        }
-      }
-      QuadricSegmentation probe;
-      probe.regions = trial.regions;
-      probe.labels.resize(mesh.size());
-      for (std::size_t i = 0; i < mesh.size(); ++i) {
-        const int l = trial.labels[i];
-        probe.labels[i] = l < 0 || context[static_cast<std::size_t>(l)] == 0 ? -1 : l == b ? a : l;
+      // The union, judged as extraction would judge it.
+      QuadricSegmentation probe = trial;
+      for (int& l : probe.labels) {
+        if (l == b) l = a;
       }
       QuadricRegion& into = probe.regions[static_cast<std::size_t>(a)];
       const QuadricRegion& from = probe.regions[static_cast<std::size_t>(b)];
@@ -238,7 +256,9 @@ std::vector<MergeBackoff> backOffRejectedMerges(
                                  from.planar_regions.end());
       into.count += from.count;
       into.flat = false;
-      const Extraction e = extractPrimitives(mesh, probe, params.extraction, &averaged, sigma_m);
+      std::vector<char> focus(probe.regions.size(), 0);
+      focus[static_cast<std::size_t>(a)] = 1;
+      const Extraction e = extractAmong(mesh, probe, focus, params.extraction, averaged, sigma_m);
       if (hasCurved(e, probe.regions.size())[static_cast<std::size_t>(a)] == 0) continue;
       // Joined: b's patches and pixels are a's now.
       QuadricRegion& joined = trial.regions[static_cast<std::size_t>(a)];
@@ -261,7 +281,12 @@ std::vector<MergeBackoff> backOffRejectedMerges(
           groupOf(origin[static_cast<std::size_t>(a)]);
     }
   }
-  if (any_regroup) latest = extractPrimitives(mesh, trial, params.extraction, &averaged, sigma_m);
+  if (any_regroup) {
+    std::vector<char> focus(trial.regions.size(), 0);
+    for (std::size_t r = 0; r < trial.regions.size(); ++r)
+      focus[r] = walked[static_cast<std::size_t>(origin[r])];
+    latest = extractAmong(mesh, trial, focus, params.extraction, averaged, sigma_m);
+  }
   std::vector<char> success(n_original, 0);
   {
     const std::vector<char> curved_final = hasCurved(latest, trial.regions.size());
