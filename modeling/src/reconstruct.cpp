@@ -144,8 +144,10 @@ Extraction extractAmong(const GridMesh& mesh, const QuadricSegmentation& seg,
 }
 
 /// MergeBackoffParams: undoes merges of rejected regions on a trial copy of `quadric`, depth
-/// by depth, and applies to `quadric` only the back-offs of regions where some part came out
-/// curved. Returns those, in the order applied.
+/// by depth, then tries the parts that are still not curved pairwise together; `quadric`
+/// becomes the trial with every region none of whose parts (nor the parts they were joined
+/// with) came out curved restored whole, regions renumbered. Returns the merges undone in the
+/// regions kept split, with their final labels; `joins` counts the pairs joined.
 std::vector<MergeBackoff> backOffRejectedMerges(
     const GridMesh& mesh, const PlanarSegmentation& planar, QuadricSegmentation& quadric,
     const Extraction& extraction, const ReconstructionParams& params, const RangeImage& averaged,
