@@ -248,8 +248,12 @@ TEST(MergeBackoff, TheMergeThatJoinedTwoObjectsIsUndoneNotTheLast) {
         std::find(f.post_patches.begin(), f.post_patches.end(), l) != f.post_patches.end();
     const bool pipe =
         std::find(f.pipe_patches.begin(), f.pipe_patches.end(), l) != f.pipe_patches.end();
-    if (post) EXPECT_EQ(f.quadrics.labels[i], step->new_region) << "pixel " << i;
-    if (pipe) EXPECT_EQ(f.quadrics.labels[i], 0) << "pixel " << i;
+    if (post) {
+      EXPECT_EQ(f.quadrics.labels[i], step->new_region) << "pixel " << i;
+    }
+    if (pipe) {
+      EXPECT_EQ(f.quadrics.labels[i], 0) << "pixel " << i;
+    }
   }
   // A region of one patch has no merge to undo.
   const auto alone =
