@@ -68,7 +68,7 @@ struct ExtractionParams {
   /// for an averaged sequence whose mesh shows no correlated error (GridMesh::waviness_rms_m2
   /// 0), the region's own frame-to-frame noise where that is lower: the median over its pixels
   /// of RangeImage::temporal_var_m2, corrected to a mean. The spatial estimate is a median
-  /// over windows, which in a cluttered scene hold curvature and edges: 3-8% above the noise
+  /// over windows, which in a cluttered scene hold curvature and edges: 3-5% above the noise
   /// on the testbed, 76% above it in the IODOX cell (8.8 mm against 5.0 mm at 2 cm, 16
   /// frames), where a pipe a few pixels across deviates from its plane by less than that.
   bool temporal_noise_reference = true;
