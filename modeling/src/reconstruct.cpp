@@ -111,6 +111,21 @@ std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size
   return out;
 }
 
+/// Moves quadric region `from`'s patches and pixels into region `into` (left curved: no longer
+/// `flat`); `from` is left empty.
+void joinRegions(QuadricSegmentation& seg, int into, int from) {
+  QuadricRegion& a = seg.regions[static_cast<std::size_t>(into)];
+  QuadricRegion& b = seg.regions[static_cast<std::size_t>(from)];
+  for (const int k : b.planar_regions) seg.region_of_planar[static_cast<std::size_t>(k)] = into;
+  a.planar_regions.insert(a.planar_regions.end(), b.planar_regions.begin(), b.planar_regions.end());
+  a.count += b.count;
+  a.flat = false;
+  b = QuadricRegion{};
+  for (int& l : seg.labels) {
+    if (l == from) l = into;
+  }
+}
+
 /// extractPrimitives on the regions flagged in `focus` and their mesh neighbours only (the
 /// fillet test looks at the planes beside a cylinder), the rest of the image unlabelled: the
 /// flagged regions come out as a whole-image extraction makes them (primitive ids aside), at a
@@ -249,32 +264,12 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       if (probes++ >= bp.max_regroup_probes) break;
       // The union, judged as extraction would judge it.
       QuadricSegmentation probe = trial;
-      for (int& l : probe.labels) {
-        if (l == b) l = a;
-      }
-      QuadricRegion& into = probe.regions[static_cast<std::size_t>(a)];
-      const QuadricRegion& from = probe.regions[static_cast<std::size_t>(b)];
-      into.planar_regions.insert(into.planar_regions.end(), from.planar_regions.begin(),
-                                 from.planar_regions.end());
-      into.count += from.count;
-      into.flat = false;
+      joinRegions(probe, a, b);
       std::vector<char> focus(probe.regions.size(), 0);
       focus[static_cast<std::size_t>(a)] = 1;
       const Extraction e = extractAmong(mesh, probe, focus, params.extraction, averaged, sigma_m);
       if (hasCurved(e, probe.regions.size())[static_cast<std::size_t>(a)] == 0) continue;
-      // Joined: b's patches and pixels are a's now.
-      QuadricRegion& joined = trial.regions[static_cast<std::size_t>(a)];
-      QuadricRegion& gone = trial.regions[static_cast<std::size_t>(b)];
-      for (const int k : gone.planar_regions)
-        trial.region_of_planar[static_cast<std::size_t>(k)] = a;
-      joined.planar_regions.insert(joined.planar_regions.end(), gone.planar_regions.begin(),
-                                   gone.planar_regions.end());
-      joined.count += gone.count;
-      joined.flat = false;
-      gone = QuadricRegion{};
-      for (int& l : trial.labels) {
-        if (l == b) l = a;
-      }
+      trial = std::move(probe);
       any_regroup = true;
       ++joins;
       part[static_cast<std::size_t>(a)] = 0;
@@ -300,18 +295,9 @@ std::vector<MergeBackoff> backOffRejectedMerges(
   for (std::size_t r = n_original; r < trial.regions.size(); ++r) {
     const int o = origin[r];
     if (success[static_cast<std::size_t>(groupOf(o))] != 0) continue;
-    QuadricRegion& into = trial.regions[static_cast<std::size_t>(o)];
-    QuadricRegion& from = trial.regions[r];
-    for (const int k : from.planar_regions) trial.region_of_planar[static_cast<std::size_t>(k)] = o;
-    into.planar_regions.insert(into.planar_regions.end(), from.planar_regions.begin(),
-                               from.planar_regions.end());
-    into.count += from.count;
-    from = QuadricRegion{};
-    for (int& l : trial.labels) {
-      if (l == static_cast<int>(r)) l = o;
-    }
+    joinRegions(trial, o, static_cast<int>(r));
   }
-  for (std::size_t o = 0; o < n_original; ++o) {
+  for (std::size_t o = 0; o < n_original; ++o) {  // the restored regions' own flatness
     if (success[static_cast<std::size_t>(groupOf(static_cast<int>(o)))] == 0)
       trial.regions[o].flat = quadric.regions[o].flat;
   }
