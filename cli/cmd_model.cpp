@@ -382,9 +382,9 @@ void addModelCommand(CLI::App& app) {
                 "Do not try tapered cylinders as cones (reducers): every curved region's "
                 "cylinder is kept as fitted (for comparisons)");
   cmd->add_flag("--merge-backoff", options->merge_backoff,
-                "Undo the costliest quadric merges of the regions whose cylinder was rejected (a "
-                "tee's two pipes, a pipe and its post joined) and extract the parts again; more "
-                "pipes found, and more false cylinders (README)");
+                "Undo the quadric merges of the regions whose cylinder was rejected (a tee's two "
+                "pipes, a pipe and its post joined), try the parts again alone and in pairs; "
+                "more pipes found, and more false cylinders (README)");
   cmd->add_flag("--region-split", options->region_split,
                 "Search the regions whose cylinder was rejected for a cylinder to split off (a "
                 "pipe merged with its support post or its tee's branch; RANSAC over oriented "

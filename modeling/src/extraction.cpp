@@ -801,7 +801,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   // The median frame-to-frame sigma of a set of pixels (NaN with fewer than 10 that have it, or
   // when under half of them have it): the median sample variance over the median of
   // chi^2_d / d (Wilson-Hilferty), d = returns - 1.
-  const auto temporalSigma = [&](const auto& pixels, std::size_t n_pixels) {
+  const auto temporalSigma = [&](const std::vector<std::size_t>& pixels) {
     std::vector<float> var;
     std::vector<std::uint8_t> count;
     for (const std::size_t i : pixels) {
@@ -810,7 +810,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       var.push_back(v);
       count.push_back(unsmoothed->frame_count[i]);
     }
-    if (var.size() < 10 || 2 * var.size() < n_pixels)
+    if (var.size() < 10 || 2 * var.size() < pixels.size())
       return std::numeric_limits<double>::quiet_NaN();
     const auto mid = static_cast<std::ptrdiff_t>(var.size() / 2);
     std::nth_element(var.begin(), var.begin() + mid, var.end());
@@ -828,7 +828,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
   // is no reason to judge its models against more noise.
   const auto comparisonSigma = [&](std::size_t k, double band_m) {
     if (!temporal) return band_m;
-    const double s = temporalSigma(vertices[k], vertices[k].size());
+    const double s = temporalSigma(vertices[k]);
     return s < band_m ? s : band_m;
   };
   int n_planes = 0;

@@ -90,15 +90,21 @@ bool curved(const Primitive& p) {
          !std::holds_alternative<QuadricPrimitive>(p.shape);
 }
 
+/// Per quadric region (n_regions of them), whether `extraction` made a curved primitive of it.
+std::vector<char> curvedRegions(const Extraction& extraction, std::size_t n_regions) {
+  std::vector<char> out(n_regions, 0);
+  for (const Primitive& p : extraction.primitives) {
+    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
+      out[static_cast<std::size_t>(p.region)] = 1;
+  }
+  return out;
+}
+
 /// The quadric regions whose cylinder `extraction` rejected and that a back-off or a split can
 /// search: enough points, some curvature, no curved primitive.
 std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size_t n_regions,
                                          std::size_t min_points) {
-  std::vector<char> has_curved(n_regions, 0);
-  for (const Primitive& p : extraction.primitives) {
-    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
-      has_curved[static_cast<std::size_t>(p.region)] = 1;
-  }
+  const std::vector<char> has_curved = curvedRegions(extraction, n_regions);
   std::vector<int> out;
   for (const RejectedCandidate& r : extraction.rejected) {
     if (r.kind != "cylinder" || r.region < 0 || static_cast<std::size_t>(r.region) >= n_regions ||
@@ -180,6 +186,13 @@ std::vector<MergeBackoff> backOffRejectedMerges(
   std::vector<int> candidates =
       rejectedCylinderRegions(extraction, trial.regions.size(), 2 * bp.min_part_points);
   std::vector<char> walked(trial.regions.size(), 0);
+  // The regions of the trial that came from a walked region (its parts, and what was left).
+  const auto walkedRegions = [&] {
+    std::vector<char> out(trial.regions.size(), 0);
+    for (std::size_t r = 0; r < trial.regions.size(); ++r)
+      out[r] = walked[static_cast<std::size_t>(origin[r])];
+    return out;
+  };
   Extraction latest;
   for (int depth = 0; depth < bp.max_depth && !candidates.empty(); ++depth) {
     bool any = false;
@@ -194,10 +207,7 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       }
     }
     if (!any) break;
-    std::vector<char> focus(trial.regions.size(), 0);
-    for (std::size_t r = 0; r < trial.regions.size(); ++r)
-      focus[r] = walked[static_cast<std::size_t>(origin[r])];
-    latest = extractAmong(mesh, trial, focus, params.extraction, averaged, sigma_m);
+    latest = extractAmong(mesh, trial, walkedRegions(), params.extraction, averaged, sigma_m);
     candidates.clear();
     for (const int r :
          rejectedCylinderRegions(latest, trial.regions.size(), 2 * bp.min_part_points)) {
@@ -216,21 +226,13 @@ std::vector<MergeBackoff> backOffRejectedMerges(
           group[static_cast<std::size_t>(group[static_cast<std::size_t>(o)])];
     return o;
   };
-  const auto hasCurved = [](const Extraction& e, std::size_t n_regions) {
-    std::vector<char> out(n_regions, 0);
-    for (const Primitive& p : e.primitives) {
-      if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
-        out[static_cast<std::size_t>(p.region)] = 1;
-    }
-    return out;
-  };
   bool any_regroup = false;
   if (bp.max_regroup_probes > 0) {
     // Parts that are still no curved primitive, joined pairwise through the mesh: a pipe that
     // the planar stage cut lengthwise into strips, each strip merged with a neighbour (a
     // tee's branch, a post) before the two strips met, comes back only when its strips are
     // tried together.
-    const std::vector<char> curved_now = hasCurved(latest, trial.regions.size());
+    const std::vector<char> curved_now = curvedRegions(latest, trial.regions.size());
     std::vector<char> part(trial.regions.size(), 0);
     for (std::size_t r = 0; r < trial.regions.size(); ++r) {
       part[r] = walked[static_cast<std::size_t>(origin[r])] != 0 && curved_now[r] == 0 &&
@@ -268,7 +270,7 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       std::vector<char> focus(probe.regions.size(), 0);
       focus[static_cast<std::size_t>(a)] = 1;
       const Extraction e = extractAmong(mesh, probe, focus, params.extraction, averaged, sigma_m);
-      if (hasCurved(e, probe.regions.size())[static_cast<std::size_t>(a)] == 0) continue;
+      if (curvedRegions(e, probe.regions.size())[static_cast<std::size_t>(a)] == 0) continue;
       trial = std::move(probe);
       any_regroup = true;
       ++joins;
@@ -279,14 +281,11 @@ std::vector<MergeBackoff> backOffRejectedMerges(
     }
   }
   if (any_regroup) {
-    std::vector<char> focus(trial.regions.size(), 0);
-    for (std::size_t r = 0; r < trial.regions.size(); ++r)
-      focus[r] = walked[static_cast<std::size_t>(origin[r])];
-    latest = extractAmong(mesh, trial, focus, params.extraction, averaged, sigma_m);
+    latest = extractAmong(mesh, trial, walkedRegions(), params.extraction, averaged, sigma_m);
   }
   std::vector<char> success(n_original, 0);
   {
-    const std::vector<char> curved_final = hasCurved(latest, trial.regions.size());
+    const std::vector<char> curved_final = curvedRegions(latest, trial.regions.size());
     for (std::size_t r = 0; r < trial.regions.size(); ++r) {
       if (curved_final[r] != 0) success[static_cast<std::size_t>(groupOf(origin[r]))] = 1;
     }

@@ -305,13 +305,14 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
   // each hold a cylinder: where two objects' patches were joined, their union fits worst
   // against the two parts. (The queue's own cost of a merge is no guide here: it is relative
   // to the parts' errors at the time, and a big region's merges can come out cheap.)
-  std::ptrdiff_t chosen = -1;
+  bool chosen = false;
   double best_drop = 0.0;
+  std::vector<char> best_side;  // per patch slot: on the chosen merge's drop side
   std::unordered_map<int, std::vector<int>> members;
   for (const int k : whole.planar_regions) members[k] = {k};
-  for (std::size_t m = 0; m < merges.size(); ++m) {
-    const int keep = root(merges[m]->keep);
-    const int drop = root(merges[m]->drop);
+  for (const QuadricMerge* m : merges) {
+    const int keep = root(m->keep);
+    const int drop = root(m->drop);
     const std::size_t side = size[drop];
     if (side >= min_part_points && total - side >= min_part_points) {
       std::vector<int> rest;
@@ -321,9 +322,10 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
         if (in_side[slot[k]] == 0) rest.push_back(k);
       }
       const double reduction = whole_error - errorOf(members[drop]) - errorOf(rest);
-      if (chosen < 0 || reduction > best_drop) {
-        chosen = static_cast<std::ptrdiff_t>(m);
+      if (!chosen || reduction > best_drop) {
+        chosen = true;
         best_drop = reduction;
+        best_side = std::move(in_side);
       }
     }
     parent[drop] = keep;
@@ -333,16 +335,9 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
     into.insert(into.end(), from.begin(), from.end());
     members.erase(drop);
   }
-  if (chosen < 0) return std::nullopt;
-  const QuadricMerge& undone = *merges[static_cast<std::size_t>(chosen)];
-  for (const int k : whole.planar_regions) parent[k] = k;
-  for (std::ptrdiff_t m = 0; m < chosen; ++m)
-    parent[root(merges[static_cast<std::size_t>(m)]->drop)] =
-        root(merges[static_cast<std::size_t>(m)]->keep);
-  const int drop_root = root(undone.drop);
+  if (!chosen) return std::nullopt;
   std::vector<int> kept, moved;
-  for (const int k : whole.planar_regions) (root(k) == drop_root ? moved : kept).push_back(k);
-  if (kept.empty() || moved.empty()) return std::nullopt;
+  for (const int k : whole.planar_regions) (best_side[slot[k]] != 0 ? moved : kept).push_back(k);
 
   const int new_label = static_cast<int>(quadrics.regions.size());
   QuadricRegion part;

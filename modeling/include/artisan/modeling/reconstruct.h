@@ -41,9 +41,10 @@ struct ReconstructionParams {
   PlanarSegmentationParams planar;
   QuadricSegmentationParams quadric;
   ExtractionParams extraction;
-  /// Regions whose cylinder extraction rejected have their last quadric merges undone and are
-  /// extracted again (region_split.h, MergeBackoffParams): a tee's two pipes, or a pipe and
-  /// its post, joined by the quadric stage.
+  /// Regions whose cylinder extraction rejected have quadric merges undone (each time the one
+  /// whose parts fit best apart), their parts tried alone and pairwise together, and are
+  /// extracted again (region_split.h, MergeBackoffParams): a tee's two pipes, or a pipe and its
+  /// post, joined by the quadric stage.
   MergeBackoffParams merge_backoff;
   /// Regions whose cylinder extraction rejected are searched for a dominant cylinder, split
   /// off and extracted again (region_split.h): a pipe merged with its support post or the

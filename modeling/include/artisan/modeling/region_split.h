@@ -110,7 +110,7 @@ struct MergeBackoffParams {
   int max_regroup_probes = 16;
 };
 
-/// One undone merge: the patches of quadric region `region` that its last merge had joined
+/// One undone merge: the patches of quadric region `region` that the undone merge had joined
 /// to it (the merge's `drop` side) now form region `new_region`.
 struct MergeBackoff {
   int region = -1;
