@@ -33,7 +33,13 @@ if(ARTISAN_SANITIZE STREQUAL "address")
     -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 elseif(ARTISAN_SANITIZE STREQUAL "thread")
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # GCC has no ignore list: oneTBB's inlined header code would be instrumented and reported.
+    message(FATAL_ERROR "ARTISAN_SANITIZE=thread needs clang (its -fsanitize-ignorelist keeps "
+      "oneTBB's header code uninstrumented); configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer
+    -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/scripts/sanitizer-suppressions/tsan-ignorelist.txt)
   add_link_options(-fsanitize=thread)
 elseif(NOT ARTISAN_SANITIZE STREQUAL "")
   message(FATAL_ERROR "ARTISAN_SANITIZE must be empty, 'address' or 'thread', got "

@@ -12,6 +12,7 @@
 
 #include "artisan/common/cancel.h"
 #include "artisan/common/error.h"
+#include "artisan/common/thread_sanitizer.h"
 
 namespace artisan::sensorsim {
 
@@ -137,6 +138,8 @@ struct RayContext {
 
 void boundsCallback(const RTCBoundsFunctionArguments* args) {
   const auto* data = static_cast<const ObjectData*>(args->geometryUserPtr);
+  // Runs on Embree's build threads: the object was written before rtcCommitScene.
+  tsanAcquire(data);
   // Pad so that the float box contains the double box despite rounding, and so that flat
   // shapes (plane patches) have a non-degenerate box.
   const double pad = 1e-4 + 1e-6 * data->bounds_W.sizes().maxCoeff();
@@ -148,6 +151,7 @@ void boundsCallback(const RTCBoundsFunctionArguments* args) {
   args->bounds_o->upper_x = static_cast<float>(hi.x());
   args->bounds_o->upper_y = static_cast<float>(hi.y());
   args->bounds_o->upper_z = static_cast<float>(hi.z());
+  tsanRelease(data);
 }
 
 /// Slab test: does the ray meet `box` for some t in [t_min, t_max]? (Conservative: the box is
@@ -363,7 +367,10 @@ struct Scanner::Impl {
       rtcReleaseGeometry(geometry);
       throwOnDeviceError(device, object.name.c_str());
     }
+    // Embree builds the BVH on its own threads and calls boundsCallback there.
+    for (const ObjectData& data : objects) tsanRelease(&data);
     rtcCommitScene(rtc_scene);
+    for (const ObjectData& data : objects) tsanAcquire(&data);
     throwOnDeviceError(device, "building the scene");
 
     directions_S.resize(static_cast<std::size_t>(params.width) * params.height);
@@ -548,10 +555,17 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
   const double max_cos_floor = std::cos(noise.max_incidence_rad);
 
   std::vector<BeamSample> centre(n);
+  // Pass 2 reads pass 1's neighbouring rows, and the caller reads the frame: the fork and join
+  // edges TBB provides, stated for ThreadSanitizer (a no-op in other builds).
+  const TsanForkJoin sync;
+  sync.fork();
   tbb::task_arena arena(params.num_threads > 0 ? params.num_threads : tbb::task_arena::automatic);
   arena.execute([&] {
+    sync.enter();
     // Pass 1: centre rays.
+    sync.fork();
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+      sync.enter();
       for (int row = rows.begin(); row != rows.end(); ++row) {
         for (int col = 0; col < width; col += static_cast<int>(kPacketSize)) {
           const std::size_t i = static_cast<std::size_t>(row) * width + col;
@@ -561,9 +575,13 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           impl.tracePacket(origin_W, directions_W.data(), count, &centre[i]);
         }
       }
+      sync.leave();
     });
+    sync.join();
     // Pass 2: mixed pixels, dropouts, noise, quantisation.
+    sync.fork();
     tbb::parallel_for(tbb::blocked_range<int>(0, height), [&](const tbb::blocked_range<int>& rows) {
+      sync.enter();
       for (int row = rows.begin(); row != rows.end(); ++row) {
         for (int col = 0; col < width; ++col) {
           const std::size_t i = static_cast<std::size_t>(row) * width + col;
@@ -696,8 +714,12 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           frame.flags[i] = flags;
         }
       }
+      sync.leave();
     });
+    sync.join();
+    sync.leave();
   });
+  sync.join();
   return frame;
 }
 
