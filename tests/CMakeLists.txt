@@ -39,3 +39,11 @@ if(TARGET artisan_reliability_tests)
   target_compile_definitions(artisan_reliability_tests PRIVATE ARTISAN_CLI="$<TARGET_FILE:artisan>")
   add_dependencies(artisan_reliability_tests artisan)
 endif()
+# ThreadSanitizer canary: scripts/ci-sanitizers runs it (a clean and a racy parallel_for).
+if(ARTISAN_SANITIZE STREQUAL "thread")
+  add_executable(tsan_canary sanitizers/tsan_canary.cpp)
+  target_link_libraries(tsan_canary PRIVATE artisan_warnings artisan_common TBB::tbb)
+  # As for the ray casting (sensorsim/CMakeLists.txt): oneTBB's atomics left uninstrumented.
+  set_source_files_properties(sanitizers/tsan_canary.cpp PROPERTIES COMPILE_OPTIONS
+    "-mllvm;-tsan-instrument-atomics=false")
+endif()
