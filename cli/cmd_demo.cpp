@@ -200,14 +200,6 @@ Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& wo
   return placement;
 }
 
-std::vector<int> visiblePixels(const sensorsim::SimulatedFrame& frame, std::size_t objects) {
-  std::vector<int> counts(objects, 0);
-  for (int label : frame.label) {
-    if (label >= 0 && static_cast<std::size_t>(label) < objects) ++counts[label];
-  }
-  return counts;
-}
-
 void runDemo(const DemoOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path out = fs::absolute(o.out_dir);
@@ -269,8 +261,10 @@ void runDemo(const DemoOptions& o) {
   say(o, "  export: world.urdf, world.sdf, world.mjcf.xml%s\n", has_solids ? ", world.obj" : "");
 
   // 5. Accuracy against the ground truth.
-  const twin::EvaluationReport eval =
-      twin::evaluateCylinders(world, scene, visiblePixels(frames.front(), scene.objects.size()));
+  const twin::EvaluationReport eval = twin::evaluateCylinders(
+      world, scene,
+      twin::countLabelPixels(frames.front().label, frames.front().scan.width,
+                             frames.front().scan.height, scene.objects.size()));
   say(o, "  pipes (visible in the scan; radius recovered vs true):\n");
   say(o, "    %-22s %9s %9s %9s %9s %9s\n", "object", "true cm", "found cm", "quadric", "err mm",
       "axis deg");
@@ -296,11 +290,14 @@ void runDemo(const DemoOptions& o) {
     }
     pipes.push_back(row);
   }
-  say(o, "    found %d of %d visible cylinders; %zu false cylinders\n", eval.true_cylinders_found,
-      eval.true_cylinders_visible, eval.false_cylinders.size());
+  say(o, "    found %d of %d visible cylinders (%d of %d measurable); %zu false cylinders\n",
+      eval.true_cylinders_found, eval.true_cylinders_visible, eval.true_cylinders_measurable_found,
+      eval.true_cylinders_measurable, eval.false_cylinders.size());
   report["cylinders"] = pipes;
   report["cylinders_found"] = eval.true_cylinders_found;
   report["cylinders_visible"] = eval.true_cylinders_visible;
+  report["cylinders_measurable"] = eval.true_cylinders_measurable;
+  report["cylinders_measurable_found"] = eval.true_cylinders_measurable_found;
   report["false_cylinders"] = eval.false_cylinders.size();
 
   // 6. Collision world, robot placement, plan, truth check.

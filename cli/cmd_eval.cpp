@@ -38,19 +38,20 @@ std::vector<int> readLabels(const std::string& path, int* width, int* height) {
 void runEval(const EvalOptions& o) {
   const twin::WorldModel world = twin::loadWorld(o.world);
   const scenes::Scene scene = scenes::loadScene(scenes::resolveScene(o.truth, sourceDir()));
-  std::vector<int> truth_labels, visible;
+  std::vector<int> truth_labels;
+  twin::LabelPixelCounts pixels;
   int width = 0, height = 0;
   if (!o.labels.empty()) {
     truth_labels = readLabels(o.labels, &width, &height);
-    visible.assign(scene.objects.size(), 0);
     for (int label : truth_labels) {
       ARTISAN_THROW_UNLESS(label < static_cast<int>(scene.objects.size()), o.labels, ": label ",
                            label + 1, " names no object of scene '", scene.name, "' (",
                            scene.objects.size(), " objects): wrong scene?");
-      if (label >= 0) ++visible[label];
     }
+    pixels = twin::countLabelPixels(truth_labels, width, height, scene.objects.size());
   }
-  const twin::EvaluationReport report = twin::evaluateCylinders(world, scene, visible);
+  const std::vector<int>& visible = pixels.labelled;
+  const twin::EvaluationReport report = twin::evaluateCylinders(world, scene, pixels);
   json out;
   json rows = json::array();
   for (const auto& m : report.cylinders) {
@@ -59,6 +60,8 @@ void runEval(const EvalOptions& o) {
                 {"true_radius_m", m.true_radius_m},
                 {"visible", m.visible},
                 {"visible_pixels", m.visible_pixels},
+                {"interior_pixels", m.interior_pixels},
+                {"measurable", m.measurable},
                 {"found", m.primitive >= 0}};
     if (m.primitive >= 0) {
       row["primitive"] = m.primitive_id;
@@ -74,6 +77,8 @@ void runEval(const EvalOptions& o) {
   out["cylinders"] = rows;
   out["cylinders_visible"] = report.true_cylinders_visible;
   out["cylinders_found"] = report.true_cylinders_found;
+  out["cylinders_measurable"] = report.true_cylinders_measurable;
+  out["cylinders_measurable_found"] = report.true_cylinders_measurable_found;
   json false_ids = json::array();
   for (int i : report.false_cylinders) false_ids.push_back(world.primitives[i].primitive.id);
   out["false_cylinders"] = false_ids;
@@ -170,26 +175,35 @@ void runEval(const EvalOptions& o) {
   if (!o.json_output) {
     // "pixels": how many pixels of the label image the object covers (- without one): a
     // pipe a few pixels across cannot be told from a plane, whatever the algorithm.
-    std::printf("%-24s %-8s %8s %7s %8s %9s %9s %9s %9s\n", "object", "role", "true cm", "pixels",
-                "found", "radius cm", "err mm", "axis deg", "off mm");
+    // "interior": of those, the pixels all of whose neighbours hit the object too (returns
+    // that measure it alone; twin::LabelPixelCounts).
+    std::printf("%-24s %-8s %8s %7s %8s %8s %9s %9s %9s %9s\n", "object", "role", "true cm",
+                "pixels", "interior", "found", "radius cm", "err mm", "axis deg", "off mm");
     for (const auto& m : report.cylinders) {
       if (!m.visible) continue;
       const std::string pixels = m.visible_pixels >= 0 ? std::to_string(m.visible_pixels) : "-";
+      const std::string interior = m.interior_pixels >= 0 ? std::to_string(m.interior_pixels) : "-";
       if (m.primitive >= 0) {
-        std::printf("%-24s %-8s %8.2f %7s %8s %9.2f %+9.1f %9.2f %9.1f\n", m.truth_name.c_str(),
+        std::printf("%-24s %-8s %8.2f %7s %8s %8s %9.2f %+9.1f %9.2f %9.1f\n", m.truth_name.c_str(),
                     scenes::toString(m.role).c_str(), 100 * m.true_radius_m, pixels.c_str(),
-                    m.primitive_id.c_str(), 100 * m.radius_m, 1000 * m.radius_error_m,
-                    m.axis_angle_error_rad * 180 / M_PI, 1000 * m.axis_offset_m);
+                    interior.c_str(), m.primitive_id.c_str(), 100 * m.radius_m,
+                    1000 * m.radius_error_m, m.axis_angle_error_rad * 180 / M_PI,
+                    1000 * m.axis_offset_m);
       } else {
-        std::printf("%-24s %-8s %8.2f %7s %8s\n", m.truth_name.c_str(),
+        std::printf("%-24s %-8s %8.2f %7s %8s %8s\n", m.truth_name.c_str(),
                     scenes::toString(m.role).c_str(), 100 * m.true_radius_m, pixels.c_str(),
-                    "missed");
+                    interior.c_str(), "missed");
       }
     }
     std::printf("cylinders: %d of %d %s found, %zu false\n", report.true_cylinders_found,
                 report.true_cylinders_visible,
                 visible.empty() ? "(all, no label image)" : "visible",
                 report.false_cylinders.size());
+    if (!visible.empty()) {
+      std::printf("cylinders: %d of %d measurable (>= %d interior pixels) found\n",
+                  report.true_cylinders_measurable_found, report.true_cylinders_measurable,
+                  twin::EvaluationParams{}.min_interior_pixels);
+    }
     for (const bool boxes : {false, true}) {
       const auto& matches = boxes ? report.boxes : report.spheres;
       for (const auto& m : matches) {

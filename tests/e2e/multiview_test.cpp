@@ -223,10 +223,12 @@ TEST(MultiView, RefinePosesCorrectsAnApproximatePose) {
     double found_cm = 0;
     double err_mm = std::nan("");
     char pixels[32];
+    char interior[32];
     char id[32];
+    // object, role, true cm, pixels, interior pixels, found, radius cm, err mm
     if (row == std::string::npos ||
-        std::sscanf(text.c_str() + row, "pipe-C %*s %lf %31s %31s %lf %lf", &true_cm, pixels, id,
-                    &found_cm, &err_mm) != 5) {
+        std::sscanf(text.c_str() + row, "pipe-C %*s %lf %31s %31s %31s %lf %lf", &true_cm, pixels,
+                    interior, id, &found_cm, &err_mm) != 6) {
       return std::nan("");
     }
     return err_mm;

@@ -82,6 +82,51 @@ TEST(Evaluation, RejectsMismatchedPixelCounts) {
   EXPECT_THROW(evaluateCylinders(WorldModel{}, twoPipes(), {1, 2}), Error);
 }
 
+// A 12 x 40 label image of twoPipes(): the wall (2) everywhere, pipe-a (0) in columns 2-3 (two
+// pixels across: all silhouette), pipe-b (1) in columns 6-10 (five across).
+std::vector<int> stripeLabels() {
+  constexpr int kWidth = 12, kHeight = 40;
+  std::vector<int> labels(kWidth * kHeight, 2);
+  for (int row = 0; row < kHeight; ++row) {
+    for (int col = 2; col <= 3; ++col) labels[row * kWidth + col] = 0;
+    for (int col = 6; col <= 10; ++col) labels[row * kWidth + col] = 1;
+  }
+  return labels;
+}
+
+TEST(Evaluation, InteriorPixelsAreThoseAwayFromEverySilhouette) {
+  const LabelPixelCounts counts = countLabelPixels(stripeLabels(), 12, 40, 3);
+  EXPECT_EQ(counts.labelled, (std::vector<int>{80, 200, 200}));
+  // pipe-a: every pixel has the wall beside it. pipe-b: columns 7-9, rows 1-38 (the image's
+  // border rows have no neighbours above or below). The wall: column 0 touches the border,
+  // columns 1, 4, 5 and 11 a pipe; none is interior.
+  EXPECT_EQ(counts.interior, (std::vector<int>{0, 3 * 38, 0}));
+}
+
+TEST(Evaluation, APipeAllSilhouetteIsVisibleButNotMeasurable) {
+  WorldModel world;
+  world.primitives.push_back(
+      cylinder("cyl-1", Eigen::Vector3d(5, 0, 1), Eigen::Vector3d(0, 0, 1), 0.05));
+  const EvaluationReport report =
+      evaluateCylinders(world, twoPipes(), countLabelPixels(stripeLabels(), 12, 40, 3));
+  ASSERT_EQ(report.cylinders.size(), 2u);
+  EXPECT_TRUE(report.cylinders[0].visible);
+  EXPECT_FALSE(report.cylinders[0].measurable) << "0 interior pixels";
+  EXPECT_EQ(report.cylinders[0].primitive_id, "cyl-1");
+  EXPECT_TRUE(report.cylinders[1].measurable);
+  EXPECT_EQ(report.cylinders[1].interior_pixels, 114);
+  EXPECT_EQ(report.true_cylinders_visible, 2);
+  EXPECT_EQ(report.true_cylinders_found, 1);
+  EXPECT_EQ(report.true_cylinders_measurable, 1);
+  EXPECT_EQ(report.true_cylinders_measurable_found, 0);
+}
+
+TEST(Evaluation, BadLabelImagesAreErrors) {
+  EXPECT_THROW(countLabelPixels(stripeLabels(), 12, 39, 3), Error);  // size
+  EXPECT_THROW(countLabelPixels(stripeLabels(), 12, 40, 2), Error);  // label 2 of 2 objects
+  EXPECT_THROW(countLabelPixels({}, 0, 0, 3), Error);
+}
+
 }  // namespace
 }  // namespace artisan::twin
 

@@ -353,9 +353,60 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
     ++report.true_cylinders_visible;
     if (m.primitive >= 0) ++report.true_cylinders_found;
   }
+  report.true_cylinders_measurable = report.true_cylinders_visible;
+  report.true_cylinders_measurable_found = report.true_cylinders_found;
   evaluateSpheresAndBoxes(world, truth, visible_pixels_per_object, params, report);
   evaluateTori(world, truth, visible_pixels_per_object, params, report);
   evaluateCones(world, truth, visible_pixels_per_object, params, report);
+  return report;
+}
+
+LabelPixelCounts countLabelPixels(const std::vector<int>& labels, int width, int height,
+                                  std::size_t n_objects) {
+  ARTISAN_THROW_UNLESS(
+      width > 0 && height > 0 && labels.size() == static_cast<std::size_t>(width) * height,
+      "label pixel counts: ", labels.size(), " labels for a ", width, " x ", height, " image");
+  LabelPixelCounts out;
+  out.labelled.assign(n_objects, 0);
+  out.interior.assign(n_objects, 0);
+  for (int row = 0; row < height; ++row) {
+    for (int col = 0; col < width; ++col) {
+      const int label = labels[static_cast<std::size_t>(row) * width + col];
+      if (label < 0) continue;
+      ARTISAN_THROW_UNLESS(static_cast<std::size_t>(label) < n_objects,
+                           "label pixel counts: label ", label, " at row ", row, ", column ", col,
+                           " names no object (", n_objects, " objects)");
+      ++out.labelled[static_cast<std::size_t>(label)];
+      bool interior = row > 0 && row + 1 < height && col > 0 && col + 1 < width;
+      for (int dr = -1; dr <= 1 && interior; ++dr) {
+        for (int dc = -1; dc <= 1 && interior; ++dc) {
+          interior = labels[static_cast<std::size_t>(row + dr) * width + (col + dc)] == label;
+        }
+      }
+      if (interior) ++out.interior[static_cast<std::size_t>(label)];
+    }
+  }
+  return out;
+}
+
+EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
+                                   const LabelPixelCounts& pixels, const EvaluationParams& params) {
+  ARTISAN_THROW_UNLESS(params.min_interior_pixels >= 1, "min_interior_pixels must be >= 1, got ",
+                       params.min_interior_pixels);
+  ARTISAN_THROW_UNLESS(pixels.interior.size() == pixels.labelled.size(),
+                       "label pixel counts: ", pixels.labelled.size(), " labelled but ",
+                       pixels.interior.size(), " interior counts");
+  EvaluationReport report = evaluateCylinders(world, truth, pixels.labelled, params);
+  if (pixels.interior.empty()) return report;
+  report.true_cylinders_measurable = 0;
+  report.true_cylinders_measurable_found = 0;
+  for (CylinderMatch& m : report.cylinders) {
+    m.interior_pixels = pixels.interior[static_cast<std::size_t>(m.truth_object)];
+    m.measurable = m.visible && m.interior_pixels >= params.min_interior_pixels;
+    if (!m.measurable) continue;
+    ++report.true_cylinders_measurable;
+    if (m.primitive >= 0) ++report.true_cylinders_measurable_found;
+  }
   return report;
 }
 

@@ -28,6 +28,12 @@ struct EvaluationParams {
   /// A true cylinder counts as visible when at least this many pixels of the label image hit
   /// it (only used when pixel counts are given).
   int min_visible_pixels = 30;
+  /// A visible true cylinder also counts as measurable when at least this many of its pixels
+  /// are interior (LabelPixelCounts::interior; only used when interior counts are given). A
+  /// pipe only a pixel or two across is all silhouette: each of its returns mixes it with what
+  /// lies behind (a 1/2" pipe at 6 m in IODOX: 26 labelled pixels, every return 0.35-1.4 m
+  /// off its axis), so no model could recover it from that scan.
+  int min_interior_pixels = 30;
   /// A reconstructed sphere or box matches a true one (scenes::Sphere, scenes::Box) of the
   /// same kind when their centres are within max(max_center_offset_m,
   /// max_center_offset_size_fraction * r_true or the true box's smallest half size). Greedy,
@@ -83,7 +89,9 @@ struct CylinderMatch {
   double true_radius_m = 0.0;
   int visible_pixels = -1;  ///< -1 when unknown
   bool visible = true;
-  int primitive = -1;  ///< index into world.primitives, -1 when not found
+  int interior_pixels = -1;  ///< -1 when unknown (LabelPixelCounts::interior)
+  bool measurable = true;    ///< visible, and interior_pixels >= min_interior_pixels
+  int primitive = -1;        ///< index into world.primitives, -1 when not found
   std::string primitive_id;
   double radius_m = 0.0;
   double radius_quadric_m = 0.0;
@@ -116,7 +124,11 @@ struct EvaluationReport {
   std::vector<CylinderMatch> cylinders;  ///< one per true cylinder
   std::vector<int> false_cylinders;      ///< indices into world.primitives
   int true_cylinders_visible = 0;
-  int true_cylinders_found = 0;     ///< among the visible ones
+  int true_cylinders_found = 0;  ///< among the visible ones
+  /// Among the visible ones, the measurable ones (CylinderMatch::measurable) and how many of
+  /// them were found; equal to the visible counts without interior pixel counts.
+  int true_cylinders_measurable = 0;
+  int true_cylinders_measurable_found = 0;
   std::vector<ShapeMatch> spheres;  ///< one per true sphere
   std::vector<ShapeMatch> boxes;    ///< one per true box
   std::vector<int> false_spheres;   ///< indices into world.primitives
@@ -137,6 +149,26 @@ struct EvaluationReport {
 /// visibility rule.
 EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
                                    const std::vector<int>& visible_pixels_per_object = {},
+                                   const EvaluationParams& params = {});
+
+/// Pixels of a scan's label image per scene object: `labelled`, every pixel that hits it, and
+/// `interior`, those whose eight neighbours all hit it too. An interior pixel is away from
+/// every silhouette, so its return measures the object alone: a simulated beam mixes two
+/// surfaces only where a neighbouring pixel's centre ray hits another (sensorsim's mixed
+/// pixels), and a real one's footprint spills over an edge the same way.
+struct LabelPixelCounts {
+  std::vector<int> labelled;
+  std::vector<int> interior;
+};
+
+/// `labels` row-major, width * height, -1 where no object; labels >= n_objects are an error.
+LabelPixelCounts countLabelPixels(const std::vector<int>& labels, int width, int height,
+                                  std::size_t n_objects);
+
+/// evaluateCylinders with `pixels.labelled` as the visible pixel counts, and each visible true
+/// cylinder also judged measurable (EvaluationParams::min_interior_pixels).
+EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene& truth,
+                                   const LabelPixelCounts& pixels,
                                    const EvaluationParams& params = {});
 
 /// Segmentation scores of Hoover et al., "An experimental comparison of range image
