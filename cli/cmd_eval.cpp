@@ -301,7 +301,8 @@ void addEvalCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--labels", o->labels,
                   "The scan's ground-truth label image (*-label.pgm from artisan scan): decides "
-                  "which true cylinders are visible")
+                  "which true cylinders are visible (30 pixels) and measurable (30 interior "
+                  "pixels: all eight neighbours on the object)")
       ->check(CLI::ExistingFile);
   cmd->add_option("--segmentation", o->segmentation,
                   "The model's region image (artisan model --segmentation): adds Hoover metrics")
