@@ -266,18 +266,22 @@ void runDemo(const DemoOptions& o) {
       twin::countLabelPixels(frames.front().label, frames.front().scan.width,
                              frames.front().scan.height, scene.objects.size()));
   say(o, "  pipes (visible in the scan; radius recovered vs true):\n");
-  say(o, "    %-22s %9s %9s %9s %9s %9s\n", "object", "true cm", "found cm", "quadric", "err mm",
-      "axis deg");
+  // "interior": pixels whose eight neighbours are on the pipe too (twin::LabelPixelCounts);
+  // fewer than 30 and the pipe is all silhouette, its returns mixed with what lies behind.
+  say(o, "    %-22s %9s %8s %9s %9s %9s %9s\n", "object", "true cm", "interior", "found cm",
+      "quadric", "err mm", "axis deg");
   json pipes = json::array();
   for (const auto& m : eval.cylinders) {
     if (!m.visible) continue;
     json row = {{"object", m.truth_name},
                 {"role", scenes::toString(m.role)},
                 {"true_radius_m", m.true_radius_m},
-                {"visible_pixels", m.visible_pixels}};
+                {"visible_pixels", m.visible_pixels},
+                {"interior_pixels", m.interior_pixels},
+                {"measurable", m.measurable}};
     if (m.primitive >= 0) {
-      say(o, "    %-22s %9.2f %9.2f %9.2f %+9.1f %9.2f\n", m.truth_name.c_str(),
-          100 * m.true_radius_m, 100 * m.radius_m, 100 * m.radius_quadric_m,
+      say(o, "    %-22s %9.2f %8d %9.2f %9.2f %+9.1f %9.2f\n", m.truth_name.c_str(),
+          100 * m.true_radius_m, m.interior_pixels, 100 * m.radius_m, 100 * m.radius_quadric_m,
           1000 * m.radius_error_m, m.axis_angle_error_rad * 180 / M_PI);
       row["primitive"] = m.primitive_id;
       row["radius_m"] = m.radius_m;
@@ -286,7 +290,8 @@ void runDemo(const DemoOptions& o) {
       row["axis_angle_error_deg"] = m.axis_angle_error_rad * 180 / M_PI;
       row["axis_offset_m"] = m.axis_offset_m;
     } else {
-      say(o, "    %-22s %9.2f %9s\n", m.truth_name.c_str(), 100 * m.true_radius_m, "missed");
+      say(o, "    %-22s %9.2f %8d %9s\n", m.truth_name.c_str(), 100 * m.true_radius_m,
+          m.interior_pixels, "missed");
     }
     pipes.push_back(row);
   }
