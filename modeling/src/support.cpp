@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <variant>
 
 #include "artisan/common/error.h"
@@ -277,6 +278,42 @@ CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
   return out;
 }
 
+namespace {
+
+/// SupportRefinementParams::silhouette_sensitivity: `model` refitted on the rays more than a
+/// band inside its silhouette, starting from itself. Empty when the core has fewer than 6 points
+/// or the fit fails.
+std::optional<AlongRayCylinderFit> coreRefit(const RangeImage& image, double sigma_m,
+                                             const CylinderPrimitive& model,
+                                             const std::vector<CylinderPrimitive>& others,
+                                             const SupportRefinementParams& params) {
+  SupportRefinementParams core = params;
+  core.min_banded_radius_px = 0.0;  // every pipe banded, also in this last round
+  core.extent_growth_radii = 0.0;
+  CylinderSupport s = collectCylinderSupport(image, sigma_m, model, false, core);
+  if (params.leave_pixels_to_rivals) dropClaimedByOthers(s, model, rivalsOf(model, others));
+  if (s.points.size() < 6) return std::nullopt;
+  const AlongRayCylinderFit fit = fitCylinderAlongRays(s.points, model, params.fit);
+  if (!fit.ok || !std::isfinite(fit.cylinder.radius_m)) return std::nullopt;
+  // A core too narrow to hold the radius drifts off it (a 5.7 cm pipe's went to 0.9 m): by the
+  // rule that keeps a refit (max_radius_ratio), it has lost the pipe and measures nothing.
+  const double ratio = fit.cylinder.radius_m / model.radius_m;
+  if (!(ratio <= params.max_radius_ratio && ratio * params.max_radius_ratio >= 1.0))
+    return std::nullopt;
+  return fit;
+}
+
+/// Distance between the axes of `a` and `b` at the middle of `a`'s extent.
+double axisShift(const CylinderPrimitive& a, const CylinderPrimitive& b) {
+  const Eigen::Vector3d mid =
+      a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * a.axis_direction_F;
+  const Eigen::Vector3d d = mid - b.axis_point_F;
+  const Eigen::Vector3d u = b.axis_direction_F.normalized();
+  return (d - d.dot(u) * u).norm();
+}
+
+}  // namespace
+
 std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& primitives,
                                                      const RangeImage& image, double sigma_m,
                                                      const SupportRefinementParams& params) {
@@ -356,6 +393,27 @@ std::vector<SupportRefinement> refineCylinderSupport(std::vector<Primitive>& pri
       primitives[k].sigma_radius_m = refit.fit.sigma_radius_m;
       primitives[k].sigma_axis_rad = refit.fit.sigma_axis_rad;
       primitives[k].sigma_position_m = refit.fit.sigma_position_m;
+      if (params.silhouette_sensitivity) {
+        if (const auto core = coreRefit(image, sigma_m, *cyl, others, params)) {
+          // The core is a subset of the support: without a silhouette effect the two fits
+          // still differ by noise of variance sigma_core^2 - sigma_all^2 (nested estimators);
+          // only the part of the shift beyond it counts.
+          const auto beyondNoise = [](double shift, double sigma_core, double sigma_all) {
+            const double noise2 = std::max(0.0, sigma_core * sigma_core - sigma_all * sigma_all);
+            return std::sqrt(std::max(0.0, shift * shift - noise2));
+          };
+          report.radius_core_m = core->cylinder.radius_m;
+          report.silhouette_radius_shift_m =
+              beyondNoise(std::abs(core->cylinder.radius_m - cyl->radius_m), core->sigma_radius_m,
+                          refit.fit.sigma_radius_m);
+          report.silhouette_position_shift_m = beyondNoise(
+              axisShift(*cyl, core->cylinder), core->sigma_position_m, refit.fit.sigma_position_m);
+          primitives[k].sigma_radius_m =
+              std::hypot(primitives[k].sigma_radius_m, report.silhouette_radius_shift_m);
+          primitives[k].sigma_position_m =
+              std::hypot(primitives[k].sigma_position_m, report.silhouette_position_shift_m);
+        }
+      }
     } else {
       report.radius_after_m = cyl->radius_m;
     }

@@ -72,6 +72,39 @@ TEST(SupportRefinement, BiasedPipeOfATeeComesBackToItsRadius) {
   EXPECT_LT(sum_abs / kSeeds, 0.002);
 }
 
+// silhouette_sensitivity: the estimate is the same; its radius and position sigmas also hold
+// the shift a refit on the pipe's core alone makes, and the true radius lies within their 95%
+// interval on every seed.
+TEST(SupportRefinement, SigmasCarryWhatTheSilhouetteRaysDo) {
+  constexpr int kSeeds = 4;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const RangeImage image = averagedTestbed(static_cast<std::uint64_t>(seed));
+    const double sigma_m = kPaperSigmaM / std::sqrt(kFrames);
+    SupportRefinementParams plain;
+    plain.silhouette_sensitivity = false;
+    std::vector<Primitive> without{biasedPipeB()};
+    std::vector<Primitive> with{biasedPipeB()};
+    const auto r0 = refineCylinderSupport(without, image, sigma_m, plain);
+    const auto r1 = refineCylinderSupport(with, image, sigma_m, {});
+    ASSERT_TRUE(r0.size() == 1 && r1.size() == 1 && r0[0].refit && r1[0].refit) << seed;
+    const auto& c0 = std::get<CylinderPrimitive>(without[0].shape);
+    const auto& c1 = std::get<CylinderPrimitive>(with[0].shape);
+    EXPECT_EQ(c0.radius_m, c1.radius_m) << "the estimate itself must not change";
+    EXPECT_TRUE(std::isnan(r0[0].radius_core_m));
+    ASSERT_TRUE(std::isfinite(r1[0].radius_core_m)) << "pipe B's core holds its radius";
+    EXPECT_LE(r1[0].silhouette_radius_shift_m, std::abs(r1[0].radius_core_m - c1.radius_m));
+    EXPECT_NEAR(with[0].sigma_radius_m,
+                std::hypot(without[0].sigma_radius_m, r1[0].silhouette_radius_shift_m), 1e-12);
+    EXPECT_NEAR(with[0].sigma_position_m,
+                std::hypot(without[0].sigma_position_m, r1[0].silhouette_position_shift_m), 1e-12);
+    const double err = c1.radius_m - testing::kRadiusB;
+    std::printf("seed %d: radius error %+.1f mm, sigma %.1f mm -> %.1f mm (core %.1f mm)\n", seed,
+                1e3 * err, 1e3 * without[0].sigma_radius_m, 1e3 * with[0].sigma_radius_m,
+                1e3 * r1[0].radius_core_m);
+    EXPECT_LE(std::abs(err), 1.96 * with[0].sigma_radius_m) << "seed " << seed;
+  }
+}
+
 TEST(SupportRefinement, PlanesAreLeftAloneAndDisabledDoesNothing) {
   const RangeImage image = averagedTestbed(1);
   Primitive plane;

@@ -15,6 +15,7 @@
 /// rounds. A pixel whose ray meets the cylinder sees the cylinder unless something is in front
 /// of it, which the gate rejects.
 
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,6 +70,21 @@ struct SupportRefinementParams {
   /// support's shadow, and what lies beyond it is left to regions that segmented as planes or
   /// unclassified quadrics. (Multi-view fusion fills occluded parts from the other views.)
   double max_occluded_extension_m = 3.0;
+  /// One view: the radius and position sigmas also carry what the silhouette rays do to the
+  /// fit. The final model is refitted once on its core alone (the rays more than
+  /// silhouette_band_px footprints inside its silhouette), and the changes of radius and of
+  /// axis position are added in quadrature to sigma_radius_m and sigma_position_m, less the
+  /// change the core's own noise explains (a core fit on fewer rays moves by noise of variance
+  /// sigma_core^2 - sigma_all^2 even where the silhouette rays are right). The
+  /// along-ray model takes a pixel's range for its centre ray's hit, which fails where the beam
+  /// footprint straddles the silhouette: a ray that misses the pipe while most of its footprint
+  /// is on it widens the fit to take it in, and a thin pipe's radius leans on exactly those
+  /// rays. Measured on 23 synthetic scans (session 11): the 95% radius interval held the true
+  /// radius for 47 of 66 cylinders found without this, 53 with the change made by a band of
+  /// 0.5 footprints; `iowest` line-5-pipe-3 (r 7.62 cm, 2.4 footprints) fits 8.55 cm on every
+  /// ray, 7.65 cm on its core. A core of fewer than 6 points, a failed fit, or one whose radius
+  /// moved by more than max_radius_ratio adds nothing.
+  bool silhouette_sensitivity = true;
   AlongRayFitParams fit;
 };
 
@@ -80,6 +96,12 @@ struct SupportRefinement {
   double radius_before_m = 0.0;
   double radius_after_m = 0.0;
   bool refit = false;  ///< false: kept as extracted (too little support, or the fit failed)
+  /// silhouette_sensitivity: the core refit's radius, and the changes of radius and axis
+  /// position added to the sigmas, each less the part the core's own noise explains (NaN and 0
+  /// when it was not measured).
+  double radius_core_m = std::numeric_limits<double>::quiet_NaN();
+  double silhouette_radius_shift_m = 0.0;
+  double silhouette_position_shift_m = 0.0;
   /// The pixels the final model explains (image pixel indices): the refit's support, or with
   /// an extension (max_occluded_extension_m) the longer model's.
   std::vector<std::size_t> pixels;
