@@ -281,8 +281,8 @@ CylinderSupport collectCylinderSupport(const RangeImage& image, double sigma_m,
 namespace {
 
 /// SupportRefinementParams::silhouette_sensitivity: `model` refitted on the rays more than a
-/// band inside its silhouette, starting from itself. Empty when the core has fewer than 6 points
-/// or the fit fails.
+/// band inside its silhouette, starting from itself. Empty when the core has fewer than 6 points,
+/// the fit fails, or its radius is off by more than max_radius_ratio.
 std::optional<AlongRayCylinderFit> coreRefit(const RangeImage& image, double sigma_m,
                                              const CylinderPrimitive& model,
                                              const std::vector<CylinderPrimitive>& others,

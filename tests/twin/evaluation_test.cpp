@@ -64,6 +64,11 @@ TEST(Evaluation, MatchesCylindersAndReportsErrors) {
   EXPECT_FALSE(report.cylinders[1].visible) << "10 pixels is below min_visible_pixels";
   EXPECT_EQ(report.true_cylinders_visible, 1);
   EXPECT_EQ(report.true_cylinders_found, 1);
+  // Without interior pixel counts, measurable is visible.
+  EXPECT_TRUE(report.cylinders[0].measurable);
+  EXPECT_FALSE(report.cylinders[1].measurable);
+  EXPECT_EQ(report.true_cylinders_measurable, 1);
+  EXPECT_EQ(report.true_cylinders_measurable_found, 1);
   ASSERT_EQ(report.false_cylinders.size(), 1u);
   EXPECT_EQ(report.false_cylinders[0], 1);
 }

@@ -348,7 +348,8 @@ EvaluationReport evaluateCylinders(const WorldModel& world, const scenes::Scene&
       report.false_cylinders.push_back(static_cast<int>(pi));
     }
   }
-  for (const auto& m : report.cylinders) {
+  for (auto& m : report.cylinders) {
+    m.measurable = m.visible;  // without interior pixel counts (the overload below sets them)
     if (!m.visible) continue;
     ++report.true_cylinders_visible;
     if (m.primitive >= 0) ++report.true_cylinders_found;

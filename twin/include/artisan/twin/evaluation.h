@@ -90,8 +90,9 @@ struct CylinderMatch {
   int visible_pixels = -1;  ///< -1 when unknown
   bool visible = true;
   int interior_pixels = -1;  ///< -1 when unknown (LabelPixelCounts::interior)
-  bool measurable = true;    ///< visible, and interior_pixels >= min_interior_pixels
-  int primitive = -1;        ///< index into world.primitives, -1 when not found
+  /// visible, and interior_pixels >= min_interior_pixels (= visible without interior counts)
+  bool measurable = true;
+  int primitive = -1;  ///< index into world.primitives, -1 when not found
   std::string primitive_id;
   double radius_m = 0.0;
   double radius_quadric_m = 0.0;
