@@ -42,6 +42,7 @@ struct ModelOptions {
   bool merge_backoff = false;
   bool plane_along_rays = false;
   bool corner_along_rays = false;
+  bool trimmed_refit = false;
   double sigma_m = 0.0;
 };
 
@@ -91,6 +92,7 @@ void runModel(const ModelOptions& o) {
   params.merge_backoff.enabled = o.merge_backoff;
   params.extraction.plane_residuals_along_rays = o.plane_along_rays;
   params.extraction.corner_residuals_along_rays = o.corner_along_rays;
+  params.extraction.trimmed_refit = o.trimmed_refit;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -397,6 +399,10 @@ void addModelCommand(CLI::App& app) {
                 "Also reject a cylinder that two planes meeting at a corner explain better along "
                 "the rays (a square post seen nearly face-on); fewer false cylinders with "
                 "--region-split, and thin pipes lost (README)");
+  cmd->add_flag("--trimmed-refit", options->trimmed_refit,
+                "Fit a cylinder rejected by its own tests again without the region's stray "
+                "points (least trimmed squares: a post's strip merged into a pipe's region); "
+                "more pipes found, one more false cylinder and an elbow lost (README)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
+#include <random>
 #include <sstream>
 #include <unordered_map>
 #include <unsupported/Eigen/NonLinearOptimization>
@@ -452,27 +453,14 @@ QuadricCylinder quadricCylinder(const std::vector<Eigen::Vector3d>& points_F,
   return out;
 }
 
-CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
-                              const Eigen::Vector3d& p_FS, double sigma_m,
-                              const ExtractionParams& params,
-                              const std::vector<Eigen::Vector3d>* normals_F) {
-  const std::size_t n = points.size();
-  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
-    return reject("too few points: " + std::to_string(n) + " < " +
-                  std::to_string(params.min_cylinder_points));
-  }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(n);
-  const QuadricCylinder qc = quadricCylinder(points, params);
-  if (!qc.quadric.ok) return reject(qc.reason);
-  CylinderFitResult out;
-  out.cylinder.radius_quadric_m = qc.radius_m;
-  const std::string& quadric_reason = qc.reason;
-  const Eigen::Vector3d& quadric_axis = qc.axis_F;
-  // Axis candidates: the quadric's (smallest |eigenvalue|) and, when normals are given, the
-  // direction most perpendicular to all surface normals (smallest eigenvector of sum n n').
-  std::vector<Eigen::Vector3d> axes{quadric_axis};
+namespace {
+
+/// The refinement's axis candidates: the quadric's (smallest |eigenvalue|) and, when normals
+/// are given, the direction most perpendicular to all surface normals (smallest eigenvector of
+/// sum n n').
+std::vector<Eigen::Vector3d> axisCandidates(const QuadricCylinder& qc,
+                                            const std::vector<Eigen::Vector3d>* normals_F) {
+  std::vector<Eigen::Vector3d> axes{qc.axis_F};
   if (normals_F != nullptr) {
     Eigen::Matrix3d nn = Eigen::Matrix3d::Zero();
     for (const auto& nv : *normals_F) {
@@ -482,38 +470,33 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
     ne.computeDirect(nn);
     axes.push_back(ne.eigenvectors().col(0).normalized());
   }
-  // Large regions (a 640 x 480 camera's mug has thousands of points): the iterations run on
-  // an even subsample, the final weights, RMS and covariance on all points.
-  std::vector<Eigen::Vector3d> subsample;
-  const std::vector<Eigen::Vector3d>* fit_points = &points;
-  if (params.max_refinement_points > 0 && n > params.max_refinement_points) {
-    const std::size_t stride =
-        (n + params.max_refinement_points - 1) / params.max_refinement_points;
-    for (std::size_t i = 0; i < n; i += stride) subsample.push_back(points[i]);
-    fit_points = &subsample;
-  }
-  Refined best;
-  for (const Eigen::Vector3d& axis : axes) {
-    const auto init = circleInit(*fit_points, centroid, axis);
-    if (!init || init->radius > 5.0 * params.max_radius_m) continue;
-    Refined r = refine(*fit_points, p_FS, *init, params);
-    runRefinement(r, sigma_m, params);
-    if (r.rms < best.rms) best = std::move(r);
-  }
-  if (!std::isfinite(best.rms)) {
-    return reject(quadric_reason.empty() ? std::string("no cylinder initial guess")
-                                         : quadric_reason);
-  }
-  best.functor.points = &points;
-  if (fit_points != &points) {
-    evaluateAll(best, sigma_m, params);
-  } else {
-    best.functor.sqrt_weights = &best.sqrt_w;
-  }
+  return axes;
+}
+
+/// An even subsample of at most params.max_refinement_points of `points` (0: all), in
+/// `storage`; returns the points the iterations run on.
+const std::vector<Eigen::Vector3d>* refinementPoints(const std::vector<Eigen::Vector3d>& points,
+                                                     const ExtractionParams& params,
+                                                     std::vector<Eigen::Vector3d>& storage) {
+  const std::size_t n = points.size();
+  if (params.max_refinement_points == 0 || n <= params.max_refinement_points) return &points;
+  const std::size_t stride = (n + params.max_refinement_points - 1) / params.max_refinement_points;
+  for (std::size_t i = 0; i < n; i += stride) storage.push_back(points[i]);
+  return &storage;
+}
+
+/// The covariance, extent and acceptance tests of the refined cylinder `best` on `points`
+/// (its functor's points). With `trimmed`, the points of weight 0 in best.sqrt_w are left out
+/// of the extent and the arc (their rows of the Jacobian are zero; best.rms is the inliers').
+CylinderFitResult judgeFit(Refined& best, const std::vector<Eigen::Vector3d>& points,
+                           double sigma_m, const ExtractionParams& params, CylinderFitResult out,
+                           bool trimmed) {
+  const std::size_t n = points.size();
   const Eigen::VectorXd& x = best.x;
   CylinderModel model = best.functor.param.model(x);
   if (model.radius < 0) model.radius = -model.radius;
   out.rms_m = best.rms;
+  const auto counts = [&](std::size_t i) { return !trimmed || best.sqrt_w[i] > 0.0; };
 
   // Covariance of the (weighted) fit: s^2 (J'J)^-1 at the optimum.
   {
@@ -538,10 +521,18 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
           std::numeric_limits<double>::quiet_NaN();
     }
   }
-  out.arc_rad = visibleArc(points, model);
+  std::vector<Eigen::Vector3d> kept;
+  if (trimmed) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (counts(i)) kept.push_back(points[i]);
+    }
+  }
+  const std::vector<Eigen::Vector3d>& on = trimmed ? kept : points;
+  if (on.empty()) return reject("no point within the trimming gate");
+  out.arc_rad = visibleArc(on, model);
   double t0 = std::numeric_limits<double>::infinity();
   double t1 = -t0;
-  for (const auto& p : points) {
+  for (const auto& p : on) {
     const double t = (p - model.point).dot(model.axis);
     t0 = std::min(t0, t);
     t1 = std::max(t1, t);
@@ -584,9 +575,295 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
                   " m for radius " + format(model.radius) + " m (over " +
                   format(params.max_radius_sigma_ratio) + " of it)");
   }
+  if (trimmed) {
+    out.inlier.resize(n);
+    for (std::size_t i = 0; i < n; ++i) out.inlier[i] = counts(i) ? 1 : 0;
+  }
   out.ok = true;
   return out;
 }
+
+/// The circle in the cross-section perpendicular to `axis` of least trimmed loss (sum of
+/// min(d^2, (2 sigma)^2), d the distance to the circle) among circles through three of the
+/// points (fixed-seed samples) that are convex towards the sensor at p_FS, with radii within
+/// the extraction's bounds: a start that a minority of stray points does not move, unlike
+/// circleInit's least squares. Scored on an even subsample of at most 400 points.
+std::optional<CylinderModel> consensusCircle(const std::vector<Eigen::Vector3d>& points,
+                                             const Eigen::Vector3d& centroid,
+                                             const Eigen::Vector3d& axis,
+                                             const Eigen::Vector3d& p_FS, double sigma_m,
+                                             const ExtractionParams& params) {
+  const Eigen::Vector3d e1 = perpendicular(axis);
+  const Eigen::Vector3d e2 = axis.cross(e1);
+  std::vector<Eigen::Vector2d> uv;
+  const std::size_t stride = (points.size() + 399) / 400;
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    const Eigen::Vector3d d = points[i] - centroid;
+    uv.emplace_back(d.dot(e1), d.dot(e2));
+  }
+  if (uv.size() < 3) return std::nullopt;
+  // Away from the sensor, across the axis: a pipe's centre lies behind its visible arc.
+  const Eigen::Vector3d away = centroid - p_FS;
+  const Eigen::Vector2d away_uv(away.dot(e1), away.dot(e2));
+  std::mt19937 rng(20261225U);
+  std::uniform_int_distribution<std::size_t> pick(0, uv.size() - 1);
+  const double band2 = 4.0 * sigma_m * sigma_m;
+  double best_loss = std::numeric_limits<double>::infinity();
+  std::optional<CylinderModel> best;
+  for (int sample = 0; sample < params.trimmed_samples; ++sample) {
+    const std::size_t i = pick(rng);
+    const std::size_t j = pick(rng);
+    const std::size_t k = pick(rng);
+    if (i == j || j == k || i == k) continue;
+    // Circumcentre of the three points, relative to the first.
+    const Eigen::Vector2d a = uv[j] - uv[i];
+    const Eigen::Vector2d b = uv[k] - uv[i];
+    const double d = 2.0 * (a.x() * b.y() - a.y() * b.x());
+    if (!(std::abs(d) > 1e-12)) continue;
+    const Eigen::Vector2d c(b.y() * a.squaredNorm() - a.y() * b.squaredNorm(),
+                            a.x() * b.squaredNorm() - b.x() * a.squaredNorm());
+    const Eigen::Vector2d centre = uv[i] + c / d;
+    const double r = (c / d).norm();
+    if (!(r >= params.min_radius_m && r <= params.max_radius_m)) continue;
+    if (centre.dot(away_uv) <= 0.0) continue;
+    double loss = 0.0;
+    for (const Eigen::Vector2d& q : uv) {
+      const double e = (q - centre).norm() - r;
+      loss += std::min(e * e, band2);
+      if (loss >= best_loss) break;
+    }
+    if (loss < best_loss) {
+      best_loss = loss;
+      best = CylinderModel{centroid + centre.x() * e1 + centre.y() * e2, axis, r};
+    }
+  }
+  return best;
+}
+
+/// circleInit refitted three times on the points nearest its circle (the `keep` fraction).
+std::optional<CylinderModel> trimmedCircleInit(const std::vector<Eigen::Vector3d>& points,
+                                               const Eigen::Vector3d& centroid,
+                                               const Eigen::Vector3d& axis, double keep) {
+  auto model = circleInit(points, centroid, axis);
+  std::vector<Eigen::Vector3d> kept;
+  std::vector<double> d(points.size());
+  for (int round = 0; round < 3 && model; ++round) {
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3d v = points[i] - model->point;
+      d[i] = std::abs((v - v.dot(axis) * axis).norm() - model->radius);
+    }
+    std::vector<double> sorted = d;
+    const auto h = static_cast<std::size_t>(std::ceil(keep * static_cast<double>(d.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(h - 1),
+                     sorted.end());
+    const double cut = sorted[h - 1];
+    kept.clear();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (d[i] <= cut) kept.push_back(points[i]);
+    }
+    if (kept.size() < 3) return std::nullopt;
+    model = circleInit(kept, centroid, axis);
+  }
+  return model;
+}
+
+/// Least trimmed squares (Rousseeuw 1984) weights for the current model: the h points of
+/// smallest |residual| (h = params.min_trimmed_inlier_fraction of them) Huber-weighted, the
+/// others at 0. Returns the LTS objective, the mean of those h squared residuals.
+double ltsWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
+  const std::size_t n = r.functor.points->size();
+  r.sqrt_w.resize(n);
+  r.functor.sqrt_weights = &r.sqrt_w;
+  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
+  const CylinderModel m = r.functor.param.model(r.x);
+  std::vector<double> res(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    res[i] = std::abs(r.functor.residual(m, (*r.functor.points)[i]));
+    if (!std::isfinite(res[i])) res[i] = std::numeric_limits<double>::infinity();
+  }
+  const auto h = std::clamp<std::size_t>(
+      static_cast<std::size_t>(
+          std::ceil(params.min_trimmed_inlier_fraction * static_cast<double>(n))),
+      1, n);
+  std::vector<double> sorted = res;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(h - 1),
+                   sorted.end());
+  const double cut = sorted[h - 1];
+  double sum_sq = 0.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(res[i] <= cut) || kept == h) {
+      r.sqrt_w[i] = 0.0;
+      continue;
+    }
+    r.sqrt_w[i] = res[i] <= huber ? 1.0 : std::sqrt(huber / res[i]);
+    sum_sq += res[i] * res[i];
+    ++kept;
+  }
+  r.rms = std::sqrt(sum_sq / static_cast<double>(kept));
+  if (!std::isfinite(r.rms)) r.rms = std::numeric_limits<double>::infinity();
+  return r.rms * r.rms;
+}
+
+/// The gate's weights for the current model: the points within params.trim_sigma sigma
+/// Huber-weighted, the others at 0; r.rms the inliers' RMS.
+void gateWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
+  const std::size_t n = r.functor.points->size();
+  r.sqrt_w.resize(n);
+  r.functor.sqrt_weights = &r.sqrt_w;
+  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
+  const double cut = params.trim_sigma * std::max(sigma_m, 1e-6);
+  const CylinderModel m = r.functor.param.model(r.x);
+  double sum_sq = 0.0;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double res = std::abs(r.functor.residual(m, (*r.functor.points)[i]));
+    if (!(res <= cut)) {
+      r.sqrt_w[i] = 0.0;
+      continue;
+    }
+    r.sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
+    sum_sq += res * res;
+    ++kept;
+  }
+  r.rms = kept > 0 ? std::sqrt(sum_sq / static_cast<double>(kept))
+                   : std::numeric_limits<double>::infinity();
+}
+
+/// Rounds of Levenberg-Marquardt, each on the weights `reweight` sets for the model it starts
+/// from (set before the first round, so stray points never pull the fit).
+template <typename Reweight>
+bool reweightedRounds(Refined& r, int rounds, const ExtractionParams& params,
+                      const Reweight& reweight) {
+  reweight();
+  Eigen::NumericalDiff<CylinderFunctor> numeric(r.functor);
+  for (int round = 0; round < rounds; ++round) {
+    Eigen::LevenbergMarquardt<Eigen::NumericalDiff<CylinderFunctor>> lm(numeric);
+    lm.parameters.maxfev = params.max_iterations * 6;
+    lm.minimize(r.x);
+    if (!r.x.allFinite()) return false;
+    reweight();
+  }
+  return true;
+}
+
+}  // namespace
+
+CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
+                              const Eigen::Vector3d& p_FS, double sigma_m,
+                              const ExtractionParams& params,
+                              const std::vector<Eigen::Vector3d>* normals_F) {
+  const std::size_t n = points.size();
+  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
+    return reject("too few points: " + std::to_string(n) + " < " +
+                  std::to_string(params.min_cylinder_points));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(n);
+  const QuadricCylinder qc = quadricCylinder(points, params);
+  if (!qc.quadric.ok) return reject(qc.reason);
+  CylinderFitResult out;
+  out.cylinder.radius_quadric_m = qc.radius_m;
+  const std::string& quadric_reason = qc.reason;
+  // Large regions (a 640 x 480 camera's mug has thousands of points): the iterations run on
+  // an even subsample, the final weights, RMS and covariance on all points.
+  std::vector<Eigen::Vector3d> subsample;
+  const std::vector<Eigen::Vector3d>* fit_points = refinementPoints(points, params, subsample);
+  Refined best;
+  for (const Eigen::Vector3d& axis : axisCandidates(qc, normals_F)) {
+    const auto init = circleInit(*fit_points, centroid, axis);
+    if (!init || init->radius > 5.0 * params.max_radius_m) continue;
+    Refined r = refine(*fit_points, p_FS, *init, params);
+    runRefinement(r, sigma_m, params);
+    if (r.rms < best.rms) best = std::move(r);
+  }
+  if (!std::isfinite(best.rms)) {
+    return reject(quadric_reason.empty() ? std::string("no cylinder initial guess")
+                                         : quadric_reason);
+  }
+  best.functor.points = &points;
+  if (fit_points != &points) {
+    evaluateAll(best, sigma_m, params);
+  } else {
+    best.functor.sqrt_weights = &best.sqrt_w;
+  }
+  return judgeFit(best, points, sigma_m, params, std::move(out), false);
+}
+
+CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points,
+                                     const Eigen::Vector3d& p_FS, double sigma_m,
+                                     const ExtractionParams& params,
+                                     const std::vector<Eigen::Vector3d>* normals_F) {
+  const std::size_t n = points.size();
+  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
+    return reject("too few points: " + std::to_string(n) + " < " +
+                  std::to_string(params.min_cylinder_points));
+  }
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(n);
+  const QuadricCylinder qc = quadricCylinder(points, params);
+  if (!qc.quadric.ok) return reject(qc.reason);
+  CylinderFitResult out;
+  out.cylinder.radius_quadric_m = qc.radius_m;
+  std::vector<Eigen::Vector3d> subsample;
+  const std::vector<Eigen::Vector3d>* fit_points = refinementPoints(points, params, subsample);
+  Refined best;
+  double best_loss = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& axis : axisCandidates(qc, normals_F)) {
+    for (const auto& init :
+         {circleInit(*fit_points, centroid, axis),
+          trimmedCircleInit(*fit_points, centroid, axis, params.min_trimmed_inlier_fraction),
+          consensusCircle(*fit_points, centroid, axis, p_FS, sigma_m, params)}) {
+      if (!init || init->radius > 5.0 * params.max_radius_m) continue;
+      Refined r = refine(*fit_points, p_FS, *init, params);
+      double loss = std::numeric_limits<double>::infinity();
+      if (!reweightedRounds(r, 4, params, [&] { loss = ltsWeights(r, sigma_m, params); })) continue;
+      if (loss < best_loss) {
+        best_loss = loss;
+        best = std::move(r);
+      }
+    }
+  }
+  if (!std::isfinite(best_loss)) return reject("no trimmed cylinder initial guess");
+  // The gate's inliers of the least-trimmed-squares model, refitted on all points.
+  best.functor.points = &points;
+  if (!reweightedRounds(best, 1, params, [&] { gateWeights(best, sigma_m, params); })) {
+    return reject("trimmed refinement produced non-finite parameters");
+  }
+  std::size_t kept = 0;
+  for (double s : best.sqrt_w) kept += s > 0.0;
+  const double fraction = static_cast<double>(kept) / static_cast<double>(n);
+  if (fraction < params.min_trimmed_inlier_fraction || kept < params.min_cylinder_points) {
+    return reject("trimmed cylinder explains too few points: " + std::to_string(kept) + " of " +
+                  std::to_string(n) + " (fraction " + format(fraction) + ", need " +
+                  format(params.min_trimmed_inlier_fraction) + " and " +
+                  std::to_string(params.min_cylinder_points) + ")");
+  }
+  if (best.rms > params.max_trimmed_rms_sigma * sigma_m) {
+    return reject("trimmed cylinder does not explain its inliers: rms " + format(best.rms) +
+                  " m > " + format(params.max_trimmed_rms_sigma) + " sigma (" + format(sigma_m) +
+                  " m)");
+  }
+  return judgeFit(best, points, sigma_m, params, std::move(out), true);
+}
+
+namespace {
+
+/// Whether `reason` is one of fitCylinder's own rejections (of the fit's radius, RMS, radius
+/// sigma, arc or length), which stray points in a region can cause; the rivals' rejections
+/// and those before any fit are not.
+bool isOwnFitRejection(const std::string& reason) {
+  for (const char* prefix :
+       {"radius absurd", "radius too small", "cylinder does not explain", "radius not determined",
+        "arc too short", "too short along the axis"}) {
+    if (reason.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 ExtractionParams withCylinderAcceptanceOff(ExtractionParams params, std::size_t n_points) {
   params.min_cylinder_points = std::min(params.min_cylinder_points, n_points);
@@ -920,20 +1197,48 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     // not a pipe. The noise bound also decides before any fit when no cylinder could pass.
     const double cmp_sigma_m =
         use_raw ? comparisonSigma(k, region_raw_sigma_m) : region_vertex_sigma_m;
+    // The points the comparisons are made on (all of the region's but for a trimmed fit's
+    // strays) and their count.
+    std::size_t n_cmp = pts.size();
     const auto gainOver = [&](double rms_m) {
       const double ref2 = std::max(rms_m * rms_m, cmp_sigma_m * cmp_sigma_m);
-      return static_cast<double>(pts.size()) * (plane_rms_cmp * plane_rms_cmp - ref2) /
+      return static_cast<double>(n_cmp) * (plane_rms_cmp * plane_rms_cmp - ref2) /
              std::max(ref2, 1e-18);
     };
+    // The points the cylinder is fitted on.
+    const std::vector<Eigen::Vector3d>* fit_set = use_raw ? &raw_points[k] : &pts;
+    const double fit_sigma_m = use_raw ? region_raw_sigma_m : region_sigma_m;
     CylinderFitResult cyl;
     if (gainOver(0.0) < params.min_cylinder_gain) {
       cyl.reason = "a plane explains the points within the noise: plane rms " +
                    format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) + " m (gain " +
                    format(gainOver(0.0)) + ")";
     } else {
-      cyl = use_raw ? fitCylinder(raw_points[k], mesh.p_FS, region_raw_sigma_m, params,
-                                  regionNormals(k))
-                    : fitCylinder(pts, mesh.p_FS, region_sigma_m, params, regionNormals(k));
+      cyl = fitCylinder(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
+    }
+    // ExtractionParams::trimmed_refit: a fit its own tests rejected, tried again without the
+    // region's stray points; the rivals below are then judged on the points it explains.
+    std::vector<Eigen::Vector3d> inlier_pts;
+    if (!cyl.ok && params.trimmed_refit && isOwnFitRejection(cyl.reason)) {
+      CylinderFitResult trimmed =
+          fitCylinderTrimmed(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
+      if (trimmed.ok) {
+        for (std::size_t i = 0; i < fit_set->size(); ++i) {
+          if (trimmed.inlier[i] != 0) inlier_pts.push_back((*fit_set)[i]);
+        }
+        fit_set = &inlier_pts;
+        n_cmp = inlier_pts.size();
+        if (along_rays) {
+          plane_rms_cmp = planeRmsAlongRays(inlier_pts, mesh.p_FS);
+        } else {
+          PlaneMoments in;
+          for (const auto& p : inlier_pts) in.add(p - first);
+          plane_rms_cmp = std::sqrt(in.fitError() / std::max(1.0, in.w));
+        }
+        cyl = std::move(trimmed);
+      } else {
+        cyl.reason += "; without stray points: " + trimmed.reason;
+      }
     }
     const double gain = gainOver(cyl.rms_m);
     if (cyl.ok && gain < params.min_cylinder_gain) {
@@ -942,10 +1247,9 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
                    " m vs plane rms " + format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) +
                    " m (gain " + format(gain) + ")";
     }
-    // The points the cylinder was fitted on, and how much better the corner rival explains
-    // them than the cylinder does (RMS of each), against the larger of the corner's RMS and
-    // the noise.
-    const std::vector<Eigen::Vector3d>& fit_pts = use_raw ? raw_points[k] : pts;
+    // How much better the corner rival explains the fitted points than the cylinder does (RMS
+    // of each), against the larger of the corner's RMS and the noise.
+    const std::vector<Eigen::Vector3d>& fit_pts = *fit_set;
     const auto cornerGain = [&](double cylinder_rms, double corner_rms) {
       const double ref2 = std::max(corner_rms * corner_rms, cmp_sigma_m * cmp_sigma_m);
       return static_cast<double>(fit_pts.size()) *

@@ -101,5 +101,85 @@ TEST(FitCylinder, AStripOfPointsDoesNotDetermineTheRadius) {
   EXPECT_GT(undetermined, 0);
 }
 
+/// The rays' hits on the front face (x = 5 - half_width) of a square post below the pipe of
+/// pipePoints (axis y through (5, 0, 0)): y within [y0, y0 + 2 half_width], z from the pipe's
+/// bottom down to z_low, with the same range noise. A strip of it merged into a pipe's region.
+std::vector<Eigen::Vector3d> postPoints(double pipe_radius, double half_width, double y0,
+                                        double z_low, double sigma, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<Eigen::Vector3d> pts;
+  const double x_face = 5.0 - half_width;
+  const double step = 0.0041;
+  for (double el = -0.2; el <= 0.0; el += step) {
+    for (double az = -0.2; az <= 0.2; az += step) {
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(std::cos(el) * std::cos(az), std::sin(az), std::sin(el)).normalized();
+      const double t = x_face / d.x();
+      const Eigen::Vector3d p = t * d;
+      if (p.y() < y0 || p.y() > y0 + 2 * half_width || p.z() > -pipe_radius || p.z() < z_low) {
+        continue;
+      }
+      pts.push_back((t + noise(rng)) * d);
+    }
+  }
+  return pts;
+}
+
+// Testbed seed 1 at the paper's noise: pipe B's region also held a 42-pixel strip of the post
+// below it, and the least-squares fit went to a radius of 562 m. The trimmed fit leaves the
+// strip out and finds the pipe; the strip's points are the ones it marks as strays.
+TEST(FitCylinderTrimmed, LeavesOutAPostStripMergedIntoThePipe) {
+  const double radius = 0.08;
+  const double sigma = 0.015;  // 6 cm / sqrt(16)
+  ExtractionParams params;
+  int standard_lost = 0;
+  constexpr int kSeeds = 5;
+  for (unsigned seed = 1; seed <= kSeeds; ++seed) {
+    std::vector<Eigen::Vector3d> pts = pipePoints(radius, sigma, seed, 0.2);
+    const std::size_t n_pipe = pts.size();
+    const auto post = postPoints(radius, 0.05, 0.3, -0.6, sigma, 100 + seed);
+    pts.insert(pts.end(), post.begin(), post.end());
+    const double stray_fraction = static_cast<double>(post.size()) / pts.size();
+    ASSERT_GT(stray_fraction, 0.10);
+    ASSERT_LT(stray_fraction, 0.25);
+    // Extraction passes the mesh's normals: here the surfaces' own (radial, and the face's).
+    std::vector<Eigen::Vector3d> normals;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector3d d(pts[i].x() - 5.0, 0.0, pts[i].z());
+      normals.push_back(i < n_pipe ? d.normalized() : Eigen::Vector3d(-1.0, 0.0, 0.0));
+    }
+    const CylinderFitResult standard =
+        fitCylinder(pts, Eigen::Vector3d::Zero(), sigma, params, &normals);
+    if (!standard.ok || std::abs(standard.cylinder.radius_m - radius) > 0.02) ++standard_lost;
+    const CylinderFitResult fit =
+        fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), sigma, params, &normals);
+    ASSERT_TRUE(fit.ok) << "seed " << seed << ": " << fit.reason;
+    std::printf("seed %u: %zu pipe + %zu post points; least squares %s r %.4f; trimmed r %.4f\n",
+                seed, n_pipe, post.size(), standard.ok ? "ok" : standard.reason.c_str(),
+                standard.cylinder.radius_m, fit.cylinder.radius_m);
+    // The clean pipe's own tolerance at this noise (RecoversRadiusAlongRays): 2 cm; 1 cm here.
+    EXPECT_NEAR(fit.cylinder.radius_m, radius, 0.01) << "seed " << seed;
+    EXPECT_GT(std::abs(fit.cylinder.axis_direction_F.y()), std::cos(2.0 * M_PI / 180.0));
+    ASSERT_EQ(fit.inlier.size(), pts.size());
+    std::size_t pipe_in = 0;
+    std::size_t post_in = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) (i < n_pipe ? pipe_in : post_in) += fit.inlier[i];
+    EXPECT_GE(pipe_in, static_cast<std::size_t>(0.95 * n_pipe)) << "seed " << seed;
+    EXPECT_LE(post_in, post.size() / 10) << "seed " << seed;
+  }
+  // The case shows something: least squares loses the pipe.
+  EXPECT_GT(standard_lost, 0);
+}
+
+// A flat face with strays is no cylinder, trimmed or not.
+TEST(FitCylinderTrimmed, APlaneIsStillNoCylinder) {
+  const double sigma = 0.015;
+  const auto face = postPoints(0.0, 0.25, -0.25, -1.0, sigma, 7);
+  ASSERT_GT(face.size(), 200u);
+  const CylinderFitResult fit = fitCylinderTrimmed(face, Eigen::Vector3d::Zero(), sigma, {});
+  EXPECT_FALSE(fit.ok) << "r " << fit.cylinder.radius_m;
+}
+
 }  // namespace
 }  // namespace artisan::modeling

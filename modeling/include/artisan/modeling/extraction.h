@@ -12,6 +12,7 @@
 /// its reason; no primitive ever carries NaN parameters.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -145,6 +146,27 @@ struct ExtractionParams {
   /// final RMS, weights and covariance use all points). 0 = all. Default 1500: the fit's
   /// precision is limited by the arc and the noise long before that.
   std::size_t max_refinement_points = 1500;
+  /// Leftover outliers (a strip of a support post or a tee's branch that the quadric merge
+  /// joined to a pipe's region): a cylinder rejected by its own fit's tests (radius absurd or
+  /// too small, not explaining the points, radius undetermined, arc or length too short) is
+  /// fitted again by fitCylinderTrimmed, and that fit is judged by the same tests on the points
+  /// it explains, the plane and corner rivals included. Measured on the testbed at the paper's
+  /// noise: a 42-pixel strip of a post below pipe B (748 points) pulled the least-squares fit
+  /// to a radius of 562 m.
+  bool trimmed_refit = false;
+  /// Its gate: points farther than this many sigmas of their noise from the trimmed fit's model
+  /// are left out of it. > huber_sigma. Default 4: a Gaussian residual passes it but for 6e-5.
+  double trim_sigma = 4.0;
+  /// ... and the fit is kept only when at least this fraction of the region's points pass the
+  /// gate: stray points left over, not a second surface. Range (0, 1]. Default 0.85.
+  double min_trimmed_inlier_fraction = 0.75;
+  /// ... and its inliers must be explained at their noise: RMS at most this many sigmas (the
+  /// part within trim_sigma of a Gaussian has an RMS of 0.9997 sigma; the margin is for the
+  /// noise estimate's own error). > 0. Default 1.25.
+  double max_trimmed_rms_sigma = 1.25;
+  /// Its start: the best of this many circles through three points (fixed-seed samples) in
+  /// the cross-section about each axis candidate. >= 1.
+  int trimmed_samples = 128;
   QuadricNormalization normalization = QuadricNormalization::kTaubin;
   /// A non-flat region whose cylinder is rejected is tried as a sphere (modeling/sphere.h).
   SphereParams sphere;
@@ -183,6 +205,9 @@ struct CylinderFitResult {
   double sigma_radius_m = 0.0;
   double sigma_axis_rad = 0.0;
   double sigma_position_m = 0.0;
+  /// fitCylinderTrimmed: 1 for each point the cylinder explains (within its trimming gate), 0
+  /// for the stray ones left out of its fit, RMS, arc and extent. Empty for fitCylinder (all).
+  std::vector<std::uint8_t> inlier;
 };
 
 /// The paper's cylinder from a general quadric fit (section IV.F): axis = eigenvector of the
@@ -214,5 +239,17 @@ CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points_F,
                               const Eigen::Vector3d& p_FS, double sigma_m,
                               const ExtractionParams& params,
                               const std::vector<Eigen::Vector3d>* normals_F = nullptr);
+
+/// fitCylinder robust to a minority of stray points: each axis candidate's start is the
+/// circle in its cross-section that the most points lie within 2 sigma of (circles through
+/// three points), and the refinement leaves out the points beyond params.trim_sigma sigma of
+/// the current model in every round (weights from the start on, so they never pull the fit).
+/// The candidate of least trimmed loss (mean of min(residual^2, (trim_sigma sigma)^2)) is
+/// kept; it is rejected when fewer than params.min_trimmed_inlier_fraction of the points pass
+/// the gate, and otherwise judged as fitCylinder's is, on its inliers (result.inlier).
+CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points_F,
+                                     const Eigen::Vector3d& p_FS, double sigma_m,
+                                     const ExtractionParams& params,
+                                     const std::vector<Eigen::Vector3d>* normals_F = nullptr);
 
 }  // namespace artisan::modeling
