@@ -402,7 +402,7 @@ void addModelCommand(CLI::App& app) {
   cmd->add_flag("--trimmed-refit", options->trimmed_refit,
                 "Fit a cylinder rejected by its own tests again without the region's stray "
                 "points (least trimmed squares: a post's strip merged into a pipe's region); "
-                "more pipes found, one more false cylinder and an elbow lost (README)");
+                "more pipes found, and the e2e elbow lost to the pipe it joins (README)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

@@ -162,7 +162,34 @@ void validate(const CylinderAssociationParams& p) {
   ARTISAN_THROW_UNLESS(p.max_axis_distance_radius_fraction >= 0,
                        "max_axis_distance_radius_fraction must be >= 0, got ",
                        p.max_axis_distance_radius_fraction);
+  ARTISAN_THROW_UNLESS(p.max_nested_radius_ratio >= 0, "max_nested_radius_ratio must be >= 0, got ",
+                       p.max_nested_radius_ratio);
 }
+
+namespace {
+
+/// `inner` lies inside `outer`'s volume (CylinderAssociationParams::max_nested_radius_ratio):
+/// axes within the angle, inner's middle within outer's radius of its axis and within its
+/// extent, the radii within the ratio.
+bool nested(const CylinderPrimitive& outer, const CylinderPrimitive& inner,
+            const CylinderAssociationParams& p) {
+  if (!(p.max_nested_radius_ratio >= 1.0)) return false;
+  const double ro = outer.radius_m, ri = inner.radius_m;
+  if (!(ro > 0 && ri > 0) || std::max(ro, ri) > p.max_nested_radius_ratio * std::min(ro, ri)) {
+    return false;
+  }
+  const Eigen::Vector3d d = outer.axis_direction_F.normalized();
+  if (std::abs(d.dot(inner.axis_direction_F.normalized())) < std::cos(p.max_axis_angle_rad)) {
+    return false;
+  }
+  const Eigen::Vector3d mid = inner.axis_point_F + 0.5 * (inner.extent_min_m + inner.extent_max_m) *
+                                                       inner.axis_direction_F.normalized();
+  const Eigen::Vector3d q = mid - outer.axis_point_F;
+  const double t = q.dot(d);
+  return t >= outer.extent_min_m && t <= outer.extent_max_m && (q - t * d).norm() < ro;
+}
+
+}  // namespace
 
 bool sameCylinder(const CylinderPrimitive& a, const CylinderPrimitive& b,
                   const CylinderAssociationParams& p) {
@@ -188,6 +215,13 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
     for (int b = a + 1; b < n; ++b) {
       const auto& ca = std::get<CylinderPrimitive>(primitives[cyl[a]].shape);
       const auto& cb = std::get<CylinderPrimitive>(primitives[cyl[b]].shape);
+      // One inside the other's volume: the one with fewer points is a piece of the other's
+      // surface (its radius is the worse determined) and joins it, whatever the gap test.
+      const bool a_outer = primitives[cyl[a]].point_count >= primitives[cyl[b]].point_count;
+      if (a_outer ? nested(ca, cb, params) : nested(cb, ca, params)) {
+        uf.join(a, b);
+        continue;
+      }
       if (!coaxial(ca, cb, params)) continue;
       const auto [lo, hi] = axialGap(ca, cb);
       const double radius_m = 0.5 * (ca.radius_m + cb.radius_m);
@@ -220,17 +254,24 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
     merge.absorbed_ids.push_back(kept.id);
     double weighted_radius = 0.0;
     std::size_t points = 0;
+    std::size_t radius_points = 0;
     double lo = c.extent_min_m, hi = c.extent_max_m;
+    const double kept_radius = c.radius_m;
     for (int j : g) {
       const Primitive& m = primitives[j];
       const auto& mc = std::get<CylinderPrimitive>(m.shape);
-      weighted_radius += mc.radius_m * static_cast<double>(m.point_count);
+      // A nested piece (its radius further from the kept one's than coaxial pieces' may be)
+      // adds its points, not its radius or its extent: both are the worse determined.
       points += m.point_count;
-      for (double t : {mc.extent_min_m, mc.extent_max_m}) {
-        const double s =
-            (mc.axis_point_F + t * mc.axis_direction_F - c.axis_point_F).dot(c.axis_direction_F);
-        lo = std::min(lo, s);
-        hi = std::max(hi, s);
+      if (std::abs(mc.radius_m - kept_radius) <= params.max_radius_difference_m) {
+        weighted_radius += mc.radius_m * static_cast<double>(m.point_count);
+        radius_points += m.point_count;
+        for (double t : {mc.extent_min_m, mc.extent_max_m}) {
+          const double s =
+              (mc.axis_point_F + t * mc.axis_direction_F - c.axis_point_F).dot(c.axis_direction_F);
+          lo = std::min(lo, s);
+          hi = std::max(hi, s);
+        }
       }
       if (j == keep) continue;
       merge.absorbed_ids.push_back(m.id);
@@ -238,7 +279,7 @@ std::vector<SplitCylinderMerge> mergeSplitCylinders(std::vector<Primitive>& prim
       drop[j] = true;
       joined[j] = static_cast<std::size_t>(keep);
     }
-    if (points > 0) c.radius_m = weighted_radius / static_cast<double>(points);
+    if (radius_points > 0) c.radius_m = weighted_radius / static_cast<double>(radius_points);
     c.extent_min_m = lo;
     c.extent_max_m = hi;
     kept.point_count = points;

@@ -58,6 +58,42 @@ TEST(SplitCylinders, PiecesOfOnePipeMergeAndTheirRegionsJoin) {
   EXPECT_EQ(labels, (std::vector<int>{0, 0, 0, 2, 3, -1}));
 }
 
+// Generated cell 1 with --trimmed-refit (session 12): tank-1's foot and some floor came out as a
+// second cylinder, r 0.547 m on 126 points, 9 cm off the tank's axis (r 0.460 m, 610 points)
+// and within its extent. Its radius differs by more than the coaxial test's 3 cm, but it lies
+// inside the tank's volume: it joins the tank, whose radius it does not move. A pipe of
+// another size inside the tank's extent but outside its volume, and a thin pipe inside a large
+// one's volume (radii beyond the ratio), stay.
+TEST(SplitCylinders, APieceInsideAnotherCylindersVolumeJoinsIt) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  std::vector<Primitive> prims = {
+      cylinder("cyl-1", 0, Eigen::Vector3d(1.28, 1.19, 0.91), z, 0.460, -0.92, 1.02, 610),
+      cylinder("cyl-2", 1, Eigen::Vector3d(1.29, 1.28, 0.91), -z, 0.547, -0.92, 1.46, 126),
+      cylinder("cyl-3", 2, Eigen::Vector3d(1.28, 1.80, 0.91), z, 0.100, -0.5, 0.5, 200),
+      cylinder("cyl-4", 3, Eigen::Vector3d(4.0, 0.0, 1.0), z, 1.200, -1.0, 1.0, 900),
+      cylinder("cyl-5", 4, Eigen::Vector3d(4.3, 0.0, 1.0), z, 0.080, -0.5, 0.5, 300),
+  };
+  std::vector<int> labels = {0, 1, 2, 3, 4};
+  const auto merges = mergeSplitCylinders(prims, labels, {});
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].absorbed_ids, (std::vector<std::string>{"cyl-1", "cyl-2"}));
+  ASSERT_EQ(prims.size(), 4u);
+  const auto& tank = std::get<CylinderPrimitive>(prims[0].shape);
+  EXPECT_DOUBLE_EQ(tank.radius_m, 0.460);
+  EXPECT_EQ(prims[0].point_count, 736u);
+  EXPECT_NEAR(tank.extent_min_m, -0.92, 1e-12);  // nor its extent
+  EXPECT_NEAR(tank.extent_max_m, 1.02, 1e-12);
+  EXPECT_EQ(labels, (std::vector<int>{0, 0, 2, 3, 4}));
+  // Off: two cylinders again.
+  std::vector<Primitive> again = {prims[0]};
+  again.push_back(
+      cylinder("cyl-2", 1, Eigen::Vector3d(1.29, 1.28, 0.91), -z, 0.547, -0.92, 1.46, 126));
+  std::vector<int> labels2 = {0, 1};
+  CylinderAssociationParams off;
+  off.max_nested_radius_ratio = 0.0;
+  EXPECT_TRUE(mergeSplitCylinders(again, labels2, off).empty());
+}
+
 TEST(SplitCylinders, BadParamsThrowWithTheValue) {
   std::vector<Primitive> prims;
   std::vector<int> labels;

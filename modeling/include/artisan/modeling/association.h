@@ -41,6 +41,15 @@ struct CylinderAssociationParams {
   double max_occluded_gap_m = 3.0;
   double max_see_through_fraction = 0.05;  ///< [0, 1)
   std::size_t min_gap_rays = 10;           ///< >= 1
+  /// mergeSplitCylinders only: a cylinder whose segment's middle lies inside another's volume
+  /// (within its radius of its axis and within its extent, axes within max_axis_angle_rad)
+  /// and that has fewer points is a piece of the other's surface whose radius its points did
+  /// not fix, and joins it, when the radii are within this ratio (>= 0; below 1 turns it off).
+  /// Two pipes cannot occupy one volume. The ratio keeps a true pipe in front of a large false
+  /// "cylinder" (a wall and floor fitted as r 1.2 m) out of it. Measured (session 12, with
+  /// --trimmed-refit): a tank's foot fitted as r 0.547 +- 0.029 m, 9 cm off the tank's axis
+  /// (r 0.460 m); no such pair in the default chain's output over 23 scans.
+  double max_nested_radius_ratio = 1.5;
 };
 
 /// Throws artisan::Error when a parameter is out of range, naming it and its value.
