@@ -747,22 +747,39 @@ bool reweightedRounds(Refined& r, int rounds, const ExtractionParams& params,
   return true;
 }
 
+/// What both cylinder fits start from: the points' centroid and the general quadric (its
+/// cylinder is the paper's estimate, its axis a candidate). `reason` says why there is no fit
+/// (too few points, the quadric failed); empty otherwise.
+struct FitStart {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  QuadricCylinder qc;
+  std::string reason;
+};
+FitStart startFit(const std::vector<Eigen::Vector3d>& points, const ExtractionParams& params) {
+  FitStart out;
+  const std::size_t n = points.size();
+  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
+    out.reason =
+        "too few points: " + std::to_string(n) + " < " + std::to_string(params.min_cylinder_points);
+    return out;
+  }
+  for (const auto& p : points) out.centroid += p;
+  out.centroid /= static_cast<double>(n);
+  out.qc = quadricCylinder(points, params);
+  if (!out.qc.quadric.ok) out.reason = out.qc.reason;
+  return out;
+}
+
 }  // namespace
 
 CylinderFitResult fitCylinder(const std::vector<Eigen::Vector3d>& points,
                               const Eigen::Vector3d& p_FS, double sigma_m,
                               const ExtractionParams& params,
                               const std::vector<Eigen::Vector3d>* normals_F) {
-  const std::size_t n = points.size();
-  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
-    return reject("too few points: " + std::to_string(n) + " < " +
-                  std::to_string(params.min_cylinder_points));
-  }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(n);
-  const QuadricCylinder qc = quadricCylinder(points, params);
-  if (!qc.quadric.ok) return reject(qc.reason);
+  const FitStart start = startFit(points, params);
+  if (!start.reason.empty()) return reject(start.reason);
+  const Eigen::Vector3d& centroid = start.centroid;
+  const QuadricCylinder& qc = start.qc;
   CylinderFitResult out;
   out.cylinder.radius_quadric_m = qc.radius_m;
   const std::string& quadric_reason = qc.reason;
@@ -796,15 +813,10 @@ CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points,
                                      const ExtractionParams& params,
                                      const std::vector<Eigen::Vector3d>* normals_F) {
   const std::size_t n = points.size();
-  if (n < std::max<std::size_t>(params.min_cylinder_points, 9)) {
-    return reject("too few points: " + std::to_string(n) + " < " +
-                  std::to_string(params.min_cylinder_points));
-  }
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(n);
-  const QuadricCylinder qc = quadricCylinder(points, params);
-  if (!qc.quadric.ok) return reject(qc.reason);
+  const FitStart start = startFit(points, params);
+  if (!start.reason.empty()) return reject(start.reason);
+  const Eigen::Vector3d& centroid = start.centroid;
+  const QuadricCylinder& qc = start.qc;
   CylinderFitResult out;
   out.cylinder.radius_quadric_m = qc.radius_m;
   std::vector<Eigen::Vector3d> subsample;

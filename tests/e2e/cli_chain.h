@@ -73,4 +73,12 @@ inline void scanModelEval(const std::string& scene_file, const std::string& tag,
                      "", "", out);
 }
 
+/// The row of `artisan eval --json`'s "cylinders" for the scene object `name`, or null.
+inline const nlohmann::json* cylinderRow(const nlohmann::json& eval, const std::string& name) {
+  for (const auto& c : eval.at("cylinders")) {
+    if (c.at("object") == name) return &c;
+  }
+  return nullptr;
+}
+
 }  // namespace artisan::e2e

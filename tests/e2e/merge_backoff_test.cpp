@@ -14,12 +14,7 @@
 
 namespace {
 
-const nlohmann::json* pipe(const nlohmann::json& eval, const std::string& name) {
-  for (const auto& c : eval.at("cylinders")) {
-    if (c.at("object") == name) return &c;
-  }
-  return nullptr;
-}
+using artisan::e2e::cylinderRow;
 
 TEST(MergeBackoff, TestbedPipeBComesBackOnSeed2) {
   artisan::e2e::ChainRun plain;
@@ -30,8 +25,8 @@ TEST(MergeBackoff, TestbedPipeBComesBackOnSeed2) {
                                    "--merge-backoff", "", backoff);
   ASSERT_FALSE(plain.eval.is_null());
   ASSERT_FALSE(backoff.eval.is_null());
-  const nlohmann::json* b_plain = pipe(plain.eval, "pipe-B");
-  const nlohmann::json* b_on = pipe(backoff.eval, "pipe-B");
+  const nlohmann::json* b_plain = cylinderRow(plain.eval, "pipe-B");
+  const nlohmann::json* b_on = cylinderRow(backoff.eval, "pipe-B");
   ASSERT_NE(b_plain, nullptr);
   ASSERT_NE(b_on, nullptr);
   // The premise: the default chain misses B on this seed.
@@ -44,7 +39,7 @@ TEST(MergeBackoff, TestbedPipeBComesBackOnSeed2) {
   // Measured +0.4 mm; B's reported radius sigma is about 1 mm.
   EXPECT_LT(std::abs(error_m), 0.004);
   // Pipe C, found either way, stays.
-  EXPECT_TRUE(pipe(backoff.eval, "pipe-C")->at("found").get<bool>());
+  EXPECT_TRUE(cylinderRow(backoff.eval, "pipe-C")->at("found").get<bool>());
   EXPECT_TRUE(backoff.eval.at("false_cylinders").empty());
 }
 

@@ -13,12 +13,7 @@
 
 namespace {
 
-const nlohmann::json* pipe(const nlohmann::json& eval, const std::string& name) {
-  for (const auto& c : eval.at("cylinders")) {
-    if (c.at("object") == name) return &c;
-  }
-  return nullptr;
-}
+using artisan::e2e::cylinderRow;
 
 TEST(TrimmedRefit, TestbedPipeBComesBackOnSeed1) {
   artisan::e2e::ChainRun plain;
@@ -29,8 +24,8 @@ TEST(TrimmedRefit, TestbedPipeBComesBackOnSeed1) {
                                    "--trimmed-refit", "", trimmed);
   ASSERT_FALSE(plain.eval.is_null());
   ASSERT_FALSE(trimmed.eval.is_null());
-  const nlohmann::json* b_plain = pipe(plain.eval, "pipe-B");
-  const nlohmann::json* b_on = pipe(trimmed.eval, "pipe-B");
+  const nlohmann::json* b_plain = cylinderRow(plain.eval, "pipe-B");
+  const nlohmann::json* b_on = cylinderRow(trimmed.eval, "pipe-B");
   ASSERT_NE(b_plain, nullptr);
   ASSERT_NE(b_on, nullptr);
   // The premise: the default chain misses B on this seed.
@@ -42,7 +37,7 @@ TEST(TrimmedRefit, TestbedPipeBComesBackOnSeed1) {
               trimmed.eval.at("false_cylinders").size());
   // Measured +2.1 mm (session 12); the default chain's B on other seeds is within 5.2 mm.
   EXPECT_LT(std::abs(error_m), 0.006);
-  EXPECT_TRUE(pipe(trimmed.eval, "pipe-C")->at("found").get<bool>());
+  EXPECT_TRUE(cylinderRow(trimmed.eval, "pipe-C")->at("found").get<bool>());
   EXPECT_TRUE(trimmed.eval.at("false_cylinders").empty());
 }
 
