@@ -812,6 +812,14 @@ CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points,
                                      const Eigen::Vector3d& p_FS, double sigma_m,
                                      const ExtractionParams& params,
                                      const std::vector<Eigen::Vector3d>* normals_F) {
+  ARTISAN_THROW_UNLESS(
+      params.trim_sigma > params.huber_sigma && params.trimmed_samples >= 1 &&
+          params.min_trimmed_inlier_fraction > 0 && params.min_trimmed_inlier_fraction <= 1 &&
+          params.max_trimmed_rms_sigma > 0,
+      "trimmed cylinder fit: need trim_sigma > huber_sigma, trimmed_samples >= 1, "
+      "0 < min_trimmed_inlier_fraction <= 1 and max_trimmed_rms_sigma > 0, got ",
+      params.trim_sigma, " (huber ", params.huber_sigma, "), ", params.trimmed_samples, ", ",
+      params.min_trimmed_inlier_fraction, ", ", params.max_trimmed_rms_sigma);
   const std::size_t n = points.size();
   const FitStart start = startFit(points, params);
   if (!start.reason.empty()) return reject(start.reason);

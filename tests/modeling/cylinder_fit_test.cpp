@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "artisan/modeling/extraction.h"
 
@@ -170,6 +171,18 @@ TEST(FitCylinderTrimmed, LeavesOutAPostStripMergedIntoThePipe) {
   }
   // The case shows something: least squares loses the pipe.
   EXPECT_GT(standard_lost, 0);
+}
+
+TEST(FitCylinderTrimmed, BadParamsThrowWithTheValue) {
+  const auto pts = pipePoints(0.08, 0.015, 1, 0.2);
+  ExtractionParams params;
+  params.min_trimmed_inlier_fraction = 1.5;
+  try {
+    (void)fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), 0.015, params);
+    FAIL() << "no throw";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
+  }
 }
 
 // A flat face with strays is no cylinder, trimmed or not.
