@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -79,6 +81,60 @@ inline const nlohmann::json* cylinderRow(const nlohmann::json& eval, const std::
     if (c.at("object") == name) return &c;
   }
   return nullptr;
+}
+
+/// An opt-in `artisan model` option against the default chain on the same frames: `scene`
+/// scanned once (`scan_args`), modelled and evaluated without the option into `plain`
+/// (scanModelEvalScene) and with `option` into `with_option` (world-option.json,
+/// eval-option.json in plain.dir). A failing step is a test failure and leaves its eval null.
+struct OptionRun {
+  ChainRun plain;
+  nlohmann::json with_option;
+};
+inline void scanModelEvalWithOption(const std::string& scene, const std::string& tag,
+                                    const std::string& scan_args, const std::string& option,
+                                    OptionRun& out) {
+  scanModelEvalScene(scene, tag, scan_args, "", "", out.plain);
+  if (out.plain.eval.is_null()) return;
+  const std::string d = out.plain.dir.string();
+  if (runCli("model " + d + "/frame-*.pcd " + option + " -o " + d +
+             "/world-option.json >/dev/null") != 0) {
+    ADD_FAILURE() << "artisan model " << option << " failed on " << d;
+    return;
+  }
+  if (runCli("eval " + d + "/world-option.json --truth " + scene + " --labels " + d +
+             "/frame-000-label.pgm --json > " + d + "/eval-option.json") != 0) {
+    ADD_FAILURE() << "artisan eval failed on " << d << "/world-option.json";
+    return;
+  }
+  std::ifstream in(out.plain.dir / "eval-option.json");
+  out.with_option = nlohmann::json::parse(in);
+}
+
+/// The opt-in detectors' e2e claim on one scan: the default chain misses `object`, `option`
+/// finds it with its radius within `tolerance_m` of the truth, `also_found` stays found, and
+/// the option adds no false cylinder.
+inline void expectOptionFindsWhatTheDefaultMisses(const OptionRun& run, const std::string& option,
+                                                  const std::string& object, double tolerance_m,
+                                                  const std::string& also_found) {
+  ASSERT_FALSE(run.plain.eval.is_null());
+  ASSERT_FALSE(run.with_option.is_null());
+  const nlohmann::json* plain = cylinderRow(run.plain.eval, object);
+  const nlohmann::json* on = cylinderRow(run.with_option, object);
+  ASSERT_NE(plain, nullptr);
+  ASSERT_NE(on, nullptr);
+  // The premise: the default chain misses it on this scan.
+  EXPECT_FALSE(plain->at("found").get<bool>());
+  ASSERT_TRUE(on->at("found").get<bool>());
+  const double error_m = on->at("radius_error_m").get<double>();
+  std::printf("%s with %s: r %.4f m (error %+.1f mm); false cylinders %zu\n", object.c_str(),
+              option.c_str(), on->at("radius_m").get<double>(), 1e3 * error_m,
+              run.with_option.at("false_cylinders").size());
+  EXPECT_LT(std::abs(error_m), tolerance_m);
+  const nlohmann::json* kept = cylinderRow(run.with_option, also_found);
+  ASSERT_NE(kept, nullptr);
+  EXPECT_TRUE(kept->at("found").get<bool>());
+  EXPECT_TRUE(run.with_option.at("false_cylinders").empty());
 }
 
 }  // namespace artisan::e2e
