@@ -667,32 +667,31 @@ std::optional<CylinderModel> trimmedCircleInit(const std::vector<Eigen::Vector3d
   return model;
 }
 
-/// Least trimmed squares (Rousseeuw 1984) weights for the current model: the h points of
-/// smallest |residual| (h = params.min_trimmed_inlier_fraction of them) Huber-weighted, the
-/// others at 0. Returns the LTS objective, the mean of those h squared residuals.
-double ltsWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
-  const std::size_t n = r.functor.points->size();
-  r.sqrt_w.resize(n);
-  r.functor.sqrt_weights = &r.sqrt_w;
-  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
+/// |residual| of the current model at each of the functor's points (infinity where not
+/// finite).
+std::vector<double> absResiduals(const Refined& r) {
   const CylinderModel m = r.functor.param.model(r.x);
-  std::vector<double> res(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<double> res(r.functor.points->size());
+  for (std::size_t i = 0; i < res.size(); ++i) {
     res[i] = std::abs(r.functor.residual(m, (*r.functor.points)[i]));
     if (!std::isfinite(res[i])) res[i] = std::numeric_limits<double>::infinity();
   }
-  const auto h = std::clamp<std::size_t>(
-      static_cast<std::size_t>(
-          std::ceil(params.min_trimmed_inlier_fraction * static_cast<double>(n))),
-      1, n);
-  std::vector<double> sorted = res;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(h - 1),
-                   sorted.end());
-  const double cut = sorted[h - 1];
+  return res;
+}
+
+/// Huber weights (threshold params.huber_sigma sigma) for the points whose |residual| `res` is
+/// within `cut`, the first `max_kept` of them in point order, and 0 for the others; r.rms is
+/// the kept points' RMS (infinity with none).
+void weightWithin(Refined& r, const std::vector<double>& res, double cut, std::size_t max_kept,
+                  double sigma_m, const ExtractionParams& params) {
+  const std::size_t n = res.size();
+  r.sqrt_w.resize(n);
+  r.functor.sqrt_weights = &r.sqrt_w;
+  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
   double sum_sq = 0.0;
   std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(res[i] <= cut) || kept == h) {
+    if (!(res[i] <= cut) || kept == max_kept) {
       r.sqrt_w[i] = 0.0;
       continue;
     }
@@ -700,34 +699,32 @@ double ltsWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
     sum_sq += res[i] * res[i];
     ++kept;
   }
-  r.rms = std::sqrt(sum_sq / static_cast<double>(kept));
-  if (!std::isfinite(r.rms)) r.rms = std::numeric_limits<double>::infinity();
+  r.rms = kept > 0 ? std::sqrt(sum_sq / static_cast<double>(kept))
+                   : std::numeric_limits<double>::infinity();
+}
+
+/// Least trimmed squares (Rousseeuw 1984) weights for the current model: the h points of
+/// smallest |residual| (h = params.min_trimmed_inlier_fraction of them) Huber-weighted, the
+/// others at 0. Returns the LTS objective, the mean of those h squared residuals.
+double ltsWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
+  const std::vector<double> res = absResiduals(r);
+  const std::size_t n = res.size();
+  const auto h = std::clamp<std::size_t>(
+      static_cast<std::size_t>(
+          std::ceil(params.min_trimmed_inlier_fraction * static_cast<double>(n))),
+      1, n);
+  std::vector<double> sorted = res;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(h - 1),
+                   sorted.end());
+  weightWithin(r, res, sorted[h - 1], h, sigma_m, params);
   return r.rms * r.rms;
 }
 
 /// The gate's weights for the current model: the points within params.trim_sigma sigma
 /// Huber-weighted, the others at 0; r.rms the inliers' RMS.
 void gateWeights(Refined& r, double sigma_m, const ExtractionParams& params) {
-  const std::size_t n = r.functor.points->size();
-  r.sqrt_w.resize(n);
-  r.functor.sqrt_weights = &r.sqrt_w;
-  const double huber = params.huber_sigma * std::max(sigma_m, 1e-6);
-  const double cut = params.trim_sigma * std::max(sigma_m, 1e-6);
-  const CylinderModel m = r.functor.param.model(r.x);
-  double sum_sq = 0.0;
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double res = std::abs(r.functor.residual(m, (*r.functor.points)[i]));
-    if (!(res <= cut)) {
-      r.sqrt_w[i] = 0.0;
-      continue;
-    }
-    r.sqrt_w[i] = res <= huber ? 1.0 : std::sqrt(huber / res);
-    sum_sq += res * res;
-    ++kept;
-  }
-  r.rms = kept > 0 ? std::sqrt(sum_sq / static_cast<double>(kept))
-                   : std::numeric_limits<double>::infinity();
+  const std::vector<double> res = absResiduals(r);
+  weightWithin(r, res, params.trim_sigma * std::max(sigma_m, 1e-6), res.size(), sigma_m, params);
 }
 
 /// Rounds of Levenberg-Marquardt, each on the weights `reweight` sets for the model it starts
