@@ -1200,14 +1200,15 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     // incidence cosine) would pass for flatter than its noise.
     const bool along_rays =
         params.plane_residuals_along_rays && params.refinement == CylinderRefinement::kAlongRay;
+    // The rival plane's RMS on a set of points: along the rays or orthogonal, as above.
+    const auto rivalPlaneRms = [&](const std::vector<Eigen::Vector3d>& set) {
+      if (along_rays) return planeRmsAlongRays(set, mesh.p_FS);
+      PlaneMoments moments;
+      for (const auto& p : set) moments.add(p - first);
+      return std::sqrt(moments.fitError() / std::max(1.0, moments.w));
+    };
     double plane_rms_cmp = plane_rms;
-    if (along_rays) {
-      plane_rms_cmp = planeRmsAlongRays(use_raw ? raw_points[k] : pts, mesh.p_FS);
-    } else if (use_raw) {
-      PlaneMoments raw;
-      for (const auto& p : raw_points[k]) raw.add(p - first);
-      plane_rms_cmp = std::sqrt(raw.fitError() / std::max(1.0, raw.w));
-    }
+    if (along_rays || use_raw) plane_rms_cmp = rivalPlaneRms(use_raw ? raw_points[k] : pts);
     // The cylinder's improvement over the plane is measured against the larger of its own RMS
     // and the noise: no model explains points better than their noise, and a cylinder that
     // does (a few-mm bump of a stereo surface fitted to its correlated noise) has found noise,
@@ -1245,13 +1246,7 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
         }
         fit_set = &inlier_pts;
         n_cmp = inlier_pts.size();
-        if (along_rays) {
-          plane_rms_cmp = planeRmsAlongRays(inlier_pts, mesh.p_FS);
-        } else {
-          PlaneMoments in;
-          for (const auto& p : inlier_pts) in.add(p - first);
-          plane_rms_cmp = std::sqrt(in.fitError() / std::max(1.0, in.w));
-        }
+        plane_rms_cmp = rivalPlaneRms(inlier_pts);
         cyl = std::move(trimmed);
       } else {
         cyl.reason += "; without stray points: " + trimmed.reason;
