@@ -25,6 +25,11 @@ double distanceToLine(const Eigen::Vector3d& p, const Eigen::Vector3d& point,
   return (d - d.dot(dir) * dir).norm();
 }
 
+/// The middle of the cylinder's axial segment.
+Eigen::Vector3d segmentMiddle(const CylinderPrimitive& c) {
+  return c.axis_point_F + 0.5 * (c.extent_min_m + c.extent_max_m) * c.axis_direction_F;
+}
+
 /// a's axis interval between a's segment and b's, [lo, hi] in a's axial coordinate (empty,
 /// lo >= hi, when they overlap).
 std::pair<double, double> axialGap(const CylinderPrimitive& a, const CylinderPrimitive& b) {
@@ -47,10 +52,8 @@ bool coaxial(const CylinderPrimitive& a, const CylinderPrimitive& b,
   const double gate = std::max(p.max_axis_distance_m, p.max_axis_distance_radius_fraction *
                                                           std::max(a.radius_m, b.radius_m));
   // Middles of the segments against the other's axis line.
-  const Eigen::Vector3d mid_a =
-      a.axis_point_F + 0.5 * (a.extent_min_m + a.extent_max_m) * a.axis_direction_F;
-  const Eigen::Vector3d mid_b =
-      b.axis_point_F + 0.5 * (b.extent_min_m + b.extent_max_m) * b.axis_direction_F;
+  const Eigen::Vector3d mid_a = segmentMiddle(a);
+  const Eigen::Vector3d mid_b = segmentMiddle(b);
   if (distanceToLine(mid_a, b.axis_point_F, b.axis_direction_F) > gate) return false;
   return distanceToLine(mid_b, a.axis_point_F, a.axis_direction_F) <= gate;
 }
@@ -182,11 +185,10 @@ bool nested(const CylinderPrimitive& outer, const CylinderPrimitive& inner,
   if (std::abs(d.dot(inner.axis_direction_F.normalized())) < std::cos(p.max_axis_angle_rad)) {
     return false;
   }
-  const Eigen::Vector3d mid = inner.axis_point_F + 0.5 * (inner.extent_min_m + inner.extent_max_m) *
-                                                       inner.axis_direction_F.normalized();
-  const Eigen::Vector3d q = mid - outer.axis_point_F;
-  const double t = q.dot(d);
-  return t >= outer.extent_min_m && t <= outer.extent_max_m && (q - t * d).norm() < ro;
+  const Eigen::Vector3d mid = segmentMiddle(inner);
+  const double t = (mid - outer.axis_point_F).dot(d);
+  return t >= outer.extent_min_m && t <= outer.extent_max_m &&
+         distanceToLine(mid, outer.axis_point_F, d) < ro;
 }
 
 }  // namespace
