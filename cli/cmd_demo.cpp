@@ -11,8 +11,13 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
+#include <optional>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "artisan/common/atomic_file.h"
 #include "artisan/common/cancel.h"
@@ -28,6 +33,7 @@
 #include "artisan/twin/collision_world.h"
 #include "artisan/twin/evaluation.h"
 #include "artisan/twin/export.h"
+#include "artisan/twin/observed_space.h"
 #include "artisan/twin/world_model.h"
 #include "cli_util.h"
 #include "command.h"
@@ -48,6 +54,9 @@ struct DemoOptions {
   double noise_sigma_m = -1.0;  // < 0: the scanner's default
   double plan_timeout_s = 10.0;
   bool json_output = false;
+  /// Plan through the space the model leaves empty, seen or not (for comparisons): by default
+  /// the arm stays where the scan saw empty space (twin/observed_space.h).
+  bool unobserved_is_free = false;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -76,15 +85,36 @@ twin::WorldModel toWorld(const modeling::ModelResult& result,
 
 /// Floor height from the model: the lowest near-horizontal plane below the sensor, else the
 /// sensor's own height minus nothing (z = 0 plane assumed only when no floor is seen).
-double floorHeightFromModel(const twin::WorldModel& world, const Eigen::Vector3d& p_WS) {
-  double floor_z = std::numeric_limits<double>::infinity();
+/// The height of the floor under (x, y): of the horizontal planes below the sensor (normal
+/// within 14 degrees of z) whose boundary encloses (x, y) seen from above, the one with the
+/// most points; none when no such plane does (the scan saw no floor there to stand on).
+std::optional<double> floorUnder(const twin::WorldModel& world, const Eigen::Vector3d& p_WS,
+                                 double x, double y) {
+  std::optional<double> floor_z;
+  std::size_t most = 0;
   for (const auto& wp : world.primitives) {
     const auto* plane = std::get_if<modeling::PlanePrimitive>(&wp.primitive.shape);
     if (plane == nullptr || std::abs(plane->normal_F.z()) < 0.97) continue;
     const double z = plane->offset_m / plane->normal_F.z();
-    if (z < p_WS.z() && z < floor_z) floor_z = z;
+    if (z >= p_WS.z() || wp.primitive.point_count <= most) continue;
+    // Inside the boundary (a convex polygon): (x, y) on one side of every edge.
+    const auto& b = plane->boundary_F;
+    if (b.size() < 3) continue;
+    int sign = 0;
+    bool inside = true;
+    for (std::size_t k = 0; k < b.size() && inside; ++k) {
+      const Eigen::Vector3d& p = b[k];
+      const Eigen::Vector3d& q = b[(k + 1) % b.size()];
+      const double cross = (q.x() - p.x()) * (y - p.y()) - (q.y() - p.y()) * (x - p.x());
+      const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
+      if (s != 0 && sign != 0 && s != sign) inside = false;
+      if (s != 0) sign = s;
+    }
+    if (!inside) continue;
+    floor_z = z;
+    most = wp.primitive.point_count;
   }
-  return std::isfinite(floor_z) ? floor_z : 0.0;
+  return floor_z;
 }
 
 /// The pipe the arm will approach: the reconstructed cylinder with the most points among those
@@ -134,8 +164,8 @@ double distanceToCylinderSurface(const modeling::CylinderPrimitive& c, const Eig
 /// scanner and the target pipe), a start configuration (the middle of the joint ranges, or the
 /// first collision-free sample) and a goal whose tool point is nearest the target pipe.
 Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& world,
-                     const twin::WorldModel& model, const Eigen::Isometry3d& X_WS,
-                     std::uint64_t seed) {
+                     const twin::ObservedSpace* observed, const twin::WorldModel& model,
+                     const Eigen::Isometry3d& X_WS, std::uint64_t seed) {
   Placement placement;
   const int target = targetCylinder(model);
   if (target < 0) {
@@ -145,7 +175,6 @@ Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& wo
   const auto& pipe =
       std::get<modeling::CylinderPrimitive>(model.primitives[target].primitive.shape);
   const Eigen::Vector3d p_WS = X_WS.translation();
-  const double floor_z = floorHeightFromModel(model, p_WS);
   const Eigen::Vector3d mid = cylinderMid(pipe);
   Eigen::Vector3d towards(mid.x() - p_WS.x(), mid.y() - p_WS.y(), 0.0);
   const double horizontal = towards.norm();
@@ -158,22 +187,41 @@ Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& wo
     return world.minimumDistance(posed.capsules_W).distance_m;
   };
   auto free = [&](const Eigen::VectorXd& q, double margin_m) {
-    return !planning::findCollision(robot, world, q, true).has_value() && clearance(q) >= margin_m;
+    return !planning::findCollision(robot, world, q, true, observed).has_value() &&
+           clearance(q) >= margin_m;
   };
-  // Walk from the scanner towards the pipe; stand at the nearest free spot within reach.
+  // Walk from the scanner towards the pipe; stand at the nearest free spot within reach, on the
+  // floor the scan saw there. None on that line (something stands there, or the scan did not
+  // see the space the arm would take): around the pipe's middle, nearest rings first, facing it.
   constexpr double kStep_m = 0.1;
   constexpr double kStandOff_m = 0.6;  // base-to-pipe-surface horizontal distance aimed at
-  bool placed = false;
+  std::vector<std::pair<Eigen::Vector3d, double>> spots;  // base position, yaw
   for (double s = std::max(horizontal - pipe.radius_m - kStandOff_m, 0.0); s >= 0.0; s -= kStep_m) {
-    const Eigen::Vector3d p_WB = p_WS + towards * s;
-    robot.setBasePose(planning::basePoseFromXyzYaw(p_WB.x(), p_WB.y(), floor_z + 0.05, yaw));
+    spots.emplace_back(p_WS + towards * s, yaw);
+  }
+  constexpr int kRingSpots = 24;
+  for (const double stand_off_m : {0.4, 0.6, 0.8, 1.0, 1.2}) {
+    for (int k = 0; k < kRingSpots; ++k) {
+      const double a = yaw + std::numbers::pi + 2.0 * std::numbers::pi * k / kRingSpots;
+      const double d = pipe.radius_m + stand_off_m;
+      spots.emplace_back(Eigen::Vector3d(mid.x() + d * std::cos(a), mid.y() + d * std::sin(a), 0.0),
+                         a - std::numbers::pi);
+    }
+  }
+  bool placed = false;
+  for (const auto& [p_WB, spot_yaw] : spots) {
+    const std::optional<double> floor_z = floorUnder(model, p_WS, p_WB.x(), p_WB.y());
+    if (!floor_z) continue;  // no floor seen here to stand on
+    robot.setBasePose(planning::basePoseFromXyzYaw(p_WB.x(), p_WB.y(), *floor_z + 0.05, spot_yaw));
     if (free(q_mid, 0.05)) {
       placed = true;
       break;
     }
   }
   if (!placed) {
-    placement.reason = "no collision-free base position between the scanner and the pipe";
+    placement.reason =
+        "no collision-free base position on a seen floor between the scanner and the pipe or "
+        "around it";
     return placement;
   }
   placement.X_WB = robot.X_WB();
@@ -310,15 +358,29 @@ void runDemo(const DemoOptions& o) {
   const modeling::UnexplainedPointsParams unexplained_params;
   const std::vector<Eigen::Vector3d> unexplained =
       modeling::unexplainedPoints(model, unexplained_params);
-  const twin::CollisionWorld collision =
+  twin::CollisionWorld collision =
       twin::buildCollisionWorld(world, {}, unexplained, unexplained_params.voxel_m);
   say(o, "  twin:   FCL world of %zu obstacles (%zu unexplained scan returns as %.0f cm spheres)\n",
       collision.size(), unexplained.size(), 100 * unexplained_params.voxel_m);
   report["unexplained_points"] = unexplained.size();
+  // What the scan did not see is not free: hidden behind what it hit, outside its view. The
+  // averaged frames, not the smoothed image: smoothing drops the mixed pixels along every
+  // silhouette, and their rays did pass that far.
+  std::shared_ptr<const twin::ObservedSpace> observed;
+  if (!o.unobserved_is_free) {
+    const modeling::RangeImage averaged = modeling::averageFrames(
+        scans, modeling::resolveRoi({}, scans.front().width, scans.front().height), {});
+    auto space = std::make_shared<twin::ObservedSpace>();
+    space->addView(averaged, model.sigma_m);
+    observed = std::move(space);
+    say(o, "          the arm may only move where the scan saw empty space\n");
+  }
+  report["observed_space"] = !o.unobserved_is_free;
   const fs::path robot_path =
       o.robot.empty() ? fs::path(sourceDir()) / "robots" / "artisan_arm.urdf" : fs::path(o.robot);
   planning::RobotModel robot = planning::loadRobot(robot_path);
-  const Placement placement = placeRobot(robot, collision, world, pose.X_WS, o.seed);
+  const Placement placement =
+      placeRobot(robot, collision, observed.get(), world, pose.X_WS, o.seed);
   json plan_json;
   if (!placement.ok) {
     say(o, "  plan:   not attempted: %s\n", placement.reason.c_str());
@@ -327,6 +389,7 @@ void runDemo(const DemoOptions& o) {
     planning::PlannerParams planner_params;
     planner_params.timeout_s = o.plan_timeout_s;
     planner_params.seed = static_cast<std::uint32_t>(o.seed);
+    planner_params.observed_space = observed;
     t0 = std::chrono::steady_clock::now();
     const planning::PlanResult plan =
         planning::plan(robot, collision, {placement.q_start, placement.q_goal}, planner_params);
@@ -396,6 +459,9 @@ void addDemoCommand(CLI::App& app) {
   cmd->add_option("--plan-timeout", o->plan_timeout_s, "Planner time budget, seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--unobserved-is-free", o->unobserved_is_free,
+                "Let the arm move through space the scan never saw (hidden or outside its view) "
+                "where the model has nothing; by default it stays where the scan saw empty space");
   cmd->add_flag("--json", o->json_output, "Print the report as JSON");
   cmd->callback([o] { runDemo(*o); });
 }

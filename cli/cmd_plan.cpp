@@ -1,5 +1,5 @@
 /// `artisan plan world.json --robot R --base x,y,z,yaw --start q --goal q
-///  [--obstacle-points cloud.ply] -o path.json`:
+///  [--obstacle-points cloud.ply] [--observed scan.pcd...] -o path.json`:
 /// OMPL planning for a robot arm against the world model's FCL collision world.
 ///
 /// Exit codes: 0 a path was found (and written with -o); 2 no path (start or goal in
@@ -19,6 +19,7 @@
 #include "artisan/twin/world_model.h"
 #include "cli_util.h"
 #include "command.h"
+#include "model_views.h"
 
 namespace artisan::cli {
 namespace {
@@ -36,6 +37,8 @@ struct PlanOptions {
   twin::CollisionWorldParams collision;
   std::string obstacle_points;   ///< .ply/.pcd cloud: each point becomes a sphere obstacle
   double point_radius_m = 0.05;  ///< radius of those spheres
+  /// Scans (PCD frames, grouped by pose): the robot may only move where they saw empty space.
+  std::vector<std::string> observed;
   bool accepted_only = false;
   bool no_simplify = false;
   bool json_output = false;
@@ -53,6 +56,7 @@ void runPlan(PlanOptions o) {
   const twin::CollisionWorld collision =
       points_W.empty() ? twin::buildCollisionWorld(world, o.collision)
                        : twin::buildCollisionWorld(world, o.collision, points_W, o.point_radius_m);
+  if (!o.observed.empty()) o.planner.observed_space = observedSpaceFromScans(o.observed);
 
   planning::RobotModel robot = planning::loadRobot(planning::resolveRobot(o.robot, sourceDir()));
   const auto base = parseNumberList(o.base, 4, "--base");
@@ -64,15 +68,18 @@ void runPlan(PlanOptions o) {
   if (result.solved() && !o.output.empty()) planning::savePath(result.path, o.output);
 
   if (o.json_output) {
-    nlohmann::json out = {{"status", planning::toString(result.status)},
-                          {"reason", result.reason},
-                          {"robot", robot.name()},
-                          {"planner", o.planner.planner},
-                          {"seed", o.planner.seed},
-                          {"obstacles", collision.size()},
-                          {"obstacle_points", points_W.size()},
-                          {"planning_time_s", result.planning_time_s},
-                          {"simplification_time_s", result.simplification_time_s}};
+    nlohmann::json out = {
+        {"status", planning::toString(result.status)},
+        {"reason", result.reason},
+        {"robot", robot.name()},
+        {"planner", o.planner.planner},
+        {"seed", o.planner.seed},
+        {"obstacles", collision.size()},
+        {"obstacle_points", points_W.size()},
+        {"observed_views",
+         o.planner.observed_space != nullptr ? o.planner.observed_space->views() : 0},
+        {"planning_time_s", result.planning_time_s},
+        {"simplification_time_s", result.simplification_time_s}};
     if (result.collision) {
       out["collision"] = {{"link", result.collision->link},
                           {"obstacle", result.collision->obstacle},
@@ -92,6 +99,11 @@ void runPlan(PlanOptions o) {
         collision.size(), points_W.size(),
         o.obstacle_points.empty() ? "no cloud" : o.obstacle_points.c_str(),
         collision.skippedQuadrics(), robot.name().c_str(), robot.dof());
+    if (o.planner.observed_space != nullptr) {
+      std::printf(
+          "observed space: %zu view(s); every moving link must stay where they saw empty space\n",
+          o.planner.observed_space->views());
+    }
     if (result.solved()) {
       std::printf("%s\n", result.reason.c_str());
     } else {
@@ -129,6 +141,13 @@ void addPlanCommand(CLI::App& app) {
                   "Radius of the sphere around each obstacle point, metres")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option(
+         "--observed", o->observed,
+         "Scans (PCD frames; frames of one pose are averaged into one view) whose rays "
+         "define the free space: every moving link must stay where some view saw empty space "
+         "(not behind what it hit, not outside its field of view). Conflicts are "
+         "reported as contact with \"unobserved space\"")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--start", o->start, "Start configuration q1,...,qn (rad)")->required();
   cmd->add_option("--goal", o->goal, "Goal configuration q1,...,qn (rad)")->required();
   cmd->add_option("-o,--output", o->output, "Write the path JSON here (when a path is found)");

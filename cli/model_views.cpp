@@ -115,4 +115,29 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
   return world;
 }
 
+std::shared_ptr<twin::ObservedSpace> observedSpaceFromScans(
+    const std::vector<std::string>& pcd_paths, const twin::ObservedSpaceParams& params) {
+  ARTISAN_THROW_UNLESS(!pcd_paths.empty(), "observed space: no scans");
+  std::vector<OrganizedScan> scans;
+  scans.reserve(pcd_paths.size());
+  for (const std::string& path : pcd_paths) scans.push_back(readPcd(path));
+  const modeling::TemporalAveragingParams averaging;
+  auto space = std::make_shared<twin::ObservedSpace>();
+  for (const auto& group : groupByViewpoint(scans, averaging.max_pose_difference_m)) {
+    throwIfCancelled("observed space");
+    std::vector<OrganizedScan> frames;
+    for (std::size_t i : group) frames.push_back(scans[i]);
+    const modeling::PixelRect all =
+        modeling::resolveRoi({}, frames.front().width, frames.front().height);
+    const modeling::RangeImage averaged = modeling::averageFrames(frames, all, averaging);
+    const modeling::NoiseEstimate noise = modeling::estimateRangeNoise(averaged, {});
+    try {
+      space->addView(averaged, noise.sigma_m, params);
+    } catch (const Error& e) {
+      ARTISAN_THROW(frames.front().source, ": ", e.what());
+    }
+  }
+  return space;
+}
+
 }  // namespace artisan::cli

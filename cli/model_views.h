@@ -3,11 +3,13 @@
 /// `artisan model a.pcd b.pcd ...` with scans from several poses: frames are grouped by their
 /// VIEWPOINT (same pose = one sequence to average), each group is reconstructed, and the views
 /// are fused (modeling/fusion.h) into one world model.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "artisan/modeling/fusion.h"
 #include "artisan/modeling/reconstruct.h"
+#include "artisan/twin/observed_space.h"
 #include "artisan/twin/world_model.h"
 
 namespace artisan::cli {
@@ -38,5 +40,12 @@ twin::WorldModel reconstructMultiView(const std::vector<std::string>& pcd_paths,
                                       const modeling::FusionParams& fusion = {},
                                       MultiViewSummary* summary = nullptr,
                                       bool refine_poses = false);
+
+/// The space the scans observed empty (twin/observed_space.h): the PCDs grouped by viewpoint,
+/// each group averaged (the whole image, modeling's default averaging) into one view whose
+/// range noise is estimated from it. Throws artisan::Error on unreadable files or a view
+/// without returns.
+std::shared_ptr<twin::ObservedSpace> observedSpaceFromScans(
+    const std::vector<std::string>& pcd_paths, const twin::ObservedSpaceParams& params = {});
 
 }  // namespace artisan::cli

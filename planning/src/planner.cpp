@@ -96,29 +96,46 @@ Eigen::VectorXd toEigen(const ob::State* state, std::size_t dof) {
   return Eigen::Map<const Eigen::VectorXd>(values, static_cast<Eigen::Index>(dof));
 }
 
-/// Valid = no link capsule touches the world, no self-collision pair touches. Const and
-/// thread-safe: RobotModel and CollisionWorld queries are.
+/// The first capsule of a moving link (one behind a movable joint) that leaves the observed
+/// space, if any.
+std::optional<std::size_t> firstUnobservedMoving(const RobotModel& robot,
+                                                 const PosedCapsules& posed,
+                                                 const twin::ObservedSpace& observed) {
+  for (std::size_t k = 0; k < posed.capsules_W.size(); ++k) {
+    if (robot.links()[posed.link_of_capsule[k]].movable_joints == 0) continue;
+    if (!observed.capsuleObserved(posed.capsules_W[k])) return k;
+  }
+  return std::nullopt;
+}
+
+/// Valid = no link capsule touches the world, every moving link is in the observed space (when
+/// given), no self-collision pair touches. Const and thread-safe: RobotModel, CollisionWorld
+/// and ObservedSpace queries are.
 class ArmValidityChecker : public ob::StateValidityChecker {
  public:
   ArmValidityChecker(const ob::SpaceInformationPtr& si, const RobotModel& robot,
-                     const twin::CollisionWorld& world, bool check_self_collision)
+                     const twin::CollisionWorld& world, bool check_self_collision,
+                     const twin::ObservedSpace* observed)
       : ob::StateValidityChecker(si),
         robot_(robot),
         world_(world),
-        check_self_(check_self_collision) {}
+        check_self_(check_self_collision),
+        observed_(observed) {}
 
   bool isValid(const ob::State* state) const override {
     const Eigen::VectorXd q = toEigen(state, robot_.dof());
     if (!robot_.withinLimits(q)) return false;
     const PosedCapsules posed = robot_.posedCapsules(q);
     if (check_self_ && robot_.firstSelfContact(posed)) return false;
-    return !world_.collides(posed.capsules_W);
+    if (world_.collides(posed.capsules_W)) return false;
+    return observed_ == nullptr || !firstUnobservedMoving(robot_, posed, *observed_);
   }
 
  private:
   const RobotModel& robot_;
   const twin::CollisionWorld& world_;
   bool check_self_;
+  const twin::ObservedSpace* observed_;
 };
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -157,11 +174,18 @@ std::string toString(PlanStatus status) {
 
 std::optional<CollisionReport> findCollision(const RobotModel& robot,
                                              const twin::CollisionWorld& world,
-                                             const Eigen::VectorXd& q, bool check_self_collision) {
+                                             const Eigen::VectorXd& q, bool check_self_collision,
+                                             const twin::ObservedSpace* observed) {
   const PosedCapsules posed = robot.posedCapsules(q);  // validates q
   if (const auto contact = world.firstContact(posed.capsules_W)) {
     return CollisionReport{robot.links()[posed.link_of_capsule[contact->capsule_index]].name,
                            contact->obstacle_id, ""};
+  }
+  if (observed != nullptr) {
+    if (const auto k = internal::firstUnobservedMoving(robot, posed, *observed)) {
+      return CollisionReport{robot.links()[posed.link_of_capsule[*k]].name,
+                             twin::kUnobservedSpaceId, ""};
+    }
   }
   if (check_self_collision) {
     if (const auto self = robot.firstSelfContact(posed))
@@ -199,13 +223,16 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
   result.path.joint_names = robot.jointNames();
   result.path.planner = params.planner;
 
-  if (auto hit = findCollision(robot, world, request.q_start, params.check_self_collision)) {
+  const twin::ObservedSpace* observed = params.observed_space.get();
+  if (auto hit =
+          findCollision(robot, world, request.q_start, params.check_self_collision, observed)) {
     result.status = PlanStatus::kStartInCollision;
     result.reason = ::artisan::internal::concat("start in collision: ", internal::describe(*hit));
     result.collision = std::move(hit);
     return result;
   }
-  if (auto hit = findCollision(robot, world, request.q_goal, params.check_self_collision)) {
+  if (auto hit =
+          findCollision(robot, world, request.q_goal, params.check_self_collision, observed)) {
     result.status = PlanStatus::kGoalInCollision;
     result.reason = ::artisan::internal::concat("goal in collision: ", internal::describe(*hit));
     result.collision = std::move(hit);
@@ -227,7 +254,7 @@ PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
 
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<internal::ArmValidityChecker>(
-      si, robot, world, params.check_self_collision));
+      si, robot, world, params.check_self_collision, observed));
   si->setMotionValidator(std::make_shared<ob::DiscreteMotionValidator>(si));
   si->setup();
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -109,6 +111,55 @@ TEST(Demo, TestbedPlanClearsTheTruth) {
   const nlohmann::json& report = testbedDemoReport();
   ASSERT_EQ(report["plan"]["status"], "solved");
   EXPECT_TRUE(report["plan"]["truth_collision_free"].get<bool>()) << report["plan"].dump();
+}
+
+// `artisan plan --observed`: the demo's own start, goal and base, planned again with the
+// scans' observed space from the command line (the demo builds it in process).
+TEST(Demo, PlanCommandTakesTheObservedSpaceFromTheScans) {
+  const nlohmann::json& report = testbedDemoReport();
+  ASSERT_EQ(report["plan"]["status"], "solved") << report["plan"].dump();
+  ASSERT_TRUE(report.value("observed_space", false));
+  const fs::path dir = testbedDemoDir();
+  const auto path = artisan::planning::loadPath(dir / "path.json");
+  const Eigen::Vector3d p = path.X_WB.translation();
+  const Eigen::Matrix3d R = path.X_WB.linear();
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const auto list = [](const Eigen::VectorXd& q) {
+    std::string s;
+    for (Eigen::Index i = 0; i < q.size(); ++i) s += (i ? "," : "") + std::to_string(q[i]);
+    return s;
+  };
+  const fs::path out = dir / "plan_observed.json";
+  const std::string cmd = std::string(ARTISAN_CLI) + " plan " + (dir / "world.json").string() +
+                          " --observed " + (dir / "scans").string() + "/frame-*.pcd --base " +
+                          std::to_string(p.x()) + "," + std::to_string(p.y()) + "," +
+                          std::to_string(p.z()) + "," + std::to_string(yaw) + " --start " +
+                          list(path.waypoints.front()) + " --goal " + list(path.waypoints.back()) +
+                          " --json > " + out.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  std::ifstream in(out);
+  const nlohmann::json plan = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(plan.is_discarded()) << cmd;
+  EXPECT_EQ(plan.value("observed_views", 0), 1) << plan.dump();
+  EXPECT_EQ(WEXITSTATUS(status), 0) << plan.dump();
+  EXPECT_EQ(plan.value("status", ""), "solved") << plan.dump();
+}
+
+// The README's first command: the demo on the IODOX cell (its first pose, 16 frames at the
+// Perceptron's 6 cm). A 1/2" pipe there is half a pixel wide and mostly hidden behind tank-1
+// from the scanner; the arm, which the demo placed beyond the tank, had hit it (link_4,
+// -0.056 m) when the planner took unseen space for free. It now stays where the scan saw
+// empty space, and the path clears the ground truth.
+TEST(Demo, IodoxPlanStaysInTheObservedSpaceAndClearsTheTruth) {
+  const fs::path dir = freshDir("demo_iodox");
+  ASSERT_EQ(run("demo -o " + dir.string()), 0);
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  EXPECT_TRUE(report.value("observed_space", false));
+  ASSERT_EQ(report["plan"]["status"], "solved") << report["plan"].dump();
+  EXPECT_TRUE(report["plan"]["truth_collision_free"].get<bool>()) << report["plan"].dump();
+  EXPECT_GT(report["plan"]["truth_min_clearance_m"].get<double>(), 0.0);
 }
 
 TEST(Cli, BadInputIsAOneLineErrorAndNoOutput) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <memory>
 
 #include "artisan/common/error.h"
 
@@ -54,13 +55,14 @@ twin::WorldPrimitive wall(const std::string& id, double x0, double x1) {
 // an independent check of the planner's answer.
 void expectPathFree(const RobotModel& robot, const twin::CollisionWorld& world, const Path& path,
                     const PlannerParams& params, const std::string& description) {
+  const twin::ObservedSpace* observed = params.observed_space.get();
   for (std::size_t i = 0; i + 1 < path.waypoints.size(); ++i) {
     const Eigen::VectorXd dq = path.waypoints[i + 1] - path.waypoints[i];
     const int steps =
         std::max(1, static_cast<int>(std::ceil(dq.norm() / (0.1 * params.motion_resolution_rad))));
     for (int k = 0; k <= steps; ++k) {
       const Eigen::VectorXd q = path.waypoints[i] + (static_cast<double>(k) / steps) * dq;
-      const auto hit = findCollision(robot, world, q, params.check_self_collision);
+      const auto hit = findCollision(robot, world, q, params.check_self_collision, observed);
       ASSERT_FALSE(hit.has_value()) << description << ": segment " << i << " step " << k << " "
                                     << hit->link << " touches " << hit->obstacle << hit->other_link;
     }
@@ -252,6 +254,62 @@ TEST(Planner, SixAxisArmPlansOverAPipeRack) {
   ASSERT_TRUE(result.solved()) << result.reason;
   EXPECT_TRUE(result.path.X_WB.isApprox(arm.X_WB()));
   expectPathFree(arm, world, result.path, params, "artisan_arm");
+}
+
+// A sensor 3 m above the planar arm's plane looks down at a floor 0.3 m below it; a shelf at
+// z = 1 (x 0.55..1.3 m, y +-0.25 m) hides the floor under it from x 0.62 to 1.75 m. Nothing is
+// in the world model, so without the observed space the arm sweeps straight through the
+// shelf's shadow; with it, it must fold to keep link_2 and link_3 out of the unseen space.
+std::shared_ptr<twin::ObservedSpace> shelfShadowView() {
+  const Eigen::Vector3d p_WS(0.4, 0.0, 3.0);
+  modeling::RangeImage image;
+  image.width = image.height = 161;
+  image.p_FS = p_WS;
+  const double t = std::tan(0.7);
+  for (int r = 0; r < image.height; ++r) {
+    for (int c = 0; c < image.width; ++c) {
+      const Eigen::Vector3d d =
+          Eigen::Vector3d(t * (2.0 * c / 160 - 1.0), t * (2.0 * r / 160 - 1.0), -1.0).normalized();
+      const double to_shelf = (1.0 - p_WS.z()) / d.z();
+      const Eigen::Vector3d on_shelf = p_WS + to_shelf * d;
+      const bool shelf =
+          on_shelf.x() >= 0.55 && on_shelf.x() <= 1.3 && std::abs(on_shelf.y()) <= 0.25;
+      image.ray_F.push_back(d.cast<float>());
+      image.range_m.push_back(static_cast<float>(shelf ? to_shelf : (-0.3 - p_WS.z()) / d.z()));
+    }
+  }
+  auto space = std::make_shared<twin::ObservedSpace>();
+  space->addView(image, 0.005);
+  return space;
+}
+
+TEST(Planner, MovingLinksStayInTheObservedSpace) {
+  const RobotModel robot = loadRobot(robotFile("planar3.urdf"));
+  const twin::CollisionWorld world = twin::buildCollisionWorld(twin::WorldModel{}, {});
+  const PlanRequest request{Eigen::Vector3d(-1.5, 0, 0), Eigen::Vector3d(1.5, 0, 0)};
+  PlannerParams params;
+  params.seed = 3;
+  // Without it: nothing in the world, the straight line (through q = 0, stretched along +x).
+  const PlanResult blind = plan(robot, world, request, params);
+  ASSERT_TRUE(blind.solved()) << blind.reason;
+  EXPECT_EQ(blind.path.waypoints.size(), 2u);
+  EXPECT_FALSE(findCollision(robot, world, Eigen::Vector3d::Zero(), true).has_value());
+
+  params.observed_space = shelfShadowView();
+  const auto hidden =
+      findCollision(robot, world, Eigen::Vector3d::Zero(), true, params.observed_space.get());
+  ASSERT_TRUE(hidden.has_value());
+  EXPECT_EQ(hidden->link, "link_2");  // link_1 (x 0..0.5 m) is seen, link_2 reaches the shadow
+  EXPECT_EQ(hidden->obstacle, twin::kUnobservedSpaceId);
+  const PlanResult seen = plan(robot, world, request, params);
+  ASSERT_TRUE(seen.solved()) << seen.reason;
+  EXPECT_GE(seen.path.waypoints.size(), 3u) << "the straight line crosses the shadow";
+  expectPathFree(robot, world, seen.path, params, "observed space");
+
+  // A goal in the shadow is a result naming the link, as a goal in collision is.
+  const PlanResult into = plan(robot, world, {request.q_start, Eigen::Vector3d::Zero()}, params);
+  EXPECT_EQ(into.status, PlanStatus::kGoalInCollision);
+  EXPECT_EQ(into.reason, "goal in collision: link_2 touches unobserved space");
 }
 
 }  // namespace

@@ -164,5 +164,26 @@ TEST(HostileCli, PlanTakesObstaclePointsFromACloud) {
   EXPECT_FALSE(fs::exists(dir / "path.json"));
 }
 
+// `plan --observed SCAN...`: the scans are read as `model` reads them; a bad one, or one with no
+// return at all (nothing observed), is exit 1 naming the file and no path file.
+TEST(HostileCli, PlanObservedSpaceFromBadScansIsAClearError) {
+  const fs::path dir = scratchDir("cli_observed");
+  writeBytes(dir / "w.json", R"({"format":"artisan-world","version":1,"primitives":[]})");
+  const fs::path truncated = dir / "truncated.pcd";
+  writeBytes(truncated, pcdHeader("4", "4", "binary") + std::string(20, '\0'));
+  const fs::path dark = dir / "dark.pcd";
+  writePcd(dark, OrganizedScan::empty(32, 32));
+  const std::string plan = "plan " + (dir / "w.json").string() + " --robot " +
+                           std::string(ARTISAN_SOURCE_DIR) +
+                           "/robots/planar3.urdf --start=-1,0,0 --goal 1,0,0 --timeout 0.5 -o " +
+                           (dir / "path.json").string() + " --observed ";
+  expectBadInput(runCli(plan + truncated.string(), dir), truncated.string() + ": truncated data");
+  EXPECT_FALSE(fs::exists(dir / "path.json"));
+  const CliResult r = runCli(plan + dark.string(), dir);
+  expectBadInput(r, dark.string());
+  EXPECT_NE(r.stderr_text.find("no return"), std::string::npos) << r.stderr_text;
+  EXPECT_FALSE(fs::exists(dir / "path.json"));
+}
+
 }  // namespace
 }  // namespace artisan::reliability

@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "artisan/planning/path_io.h"
 #include "artisan/planning/robot_model.h"
 #include "artisan/twin/collision_world.h"
+#include "artisan/twin/observed_space.h"
 
 namespace artisan::planning {
 
@@ -48,6 +50,11 @@ struct PlannerParams {
   /// space's extent).
   double range_rad = 0.0;
   bool check_self_collision = true;
+  /// The space the scans observed empty (twin/observed_space.h), or none. With it a state is
+  /// valid only when every moving link (one behind a movable joint) lies in that space; the
+  /// links fixed to the base are exempt (they stand where the robot was placed, on the floor
+  /// it rests on). A link outside it is reported as touching twin::kUnobservedSpaceId.
+  std::shared_ptr<const twin::ObservedSpace> observed_space;
 };
 
 /// The planner names accepted in PlannerParams::planner.
@@ -85,9 +92,12 @@ struct PlanResult {
 PlanResult plan(const RobotModel& robot, const twin::CollisionWorld& world,
                 const PlanRequest& request, const PlannerParams& params);
 
-/// Whether configuration q is valid as the planner sees it, and if not what it touches.
+/// Whether configuration q is valid as the planner sees it, and if not what it touches: the
+/// world, then (with `observed`) the observed space (PlannerParams::observed_space), then the
+/// robot itself.
 std::optional<CollisionReport> findCollision(const RobotModel& robot,
                                              const twin::CollisionWorld& world,
-                                             const Eigen::VectorXd& q, bool check_self_collision);
+                                             const Eigen::VectorXd& q, bool check_self_collision,
+                                             const twin::ObservedSpace* observed = nullptr);
 
 }  // namespace artisan::planning
