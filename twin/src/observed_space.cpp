@@ -154,6 +154,37 @@ void ObservedSpace::addView(const modeling::RangeImage& image, double sigma_m,
     }
   }
   for (float& bin : view.depth_m) bin = std::max(bin, 0.0F);  // no pixel: unknown
+  // The minimum pyramid, up to a single cell.
+  int rows = view.rows;
+  int cols = view.cols;
+  const std::vector<float>* below = &view.depth_m;
+  while (rows > 1 || cols > 1) {
+    const int up_rows = (rows + 1) / 2;
+    const int up_cols = (cols + 1) / 2;
+    std::vector<float> level(static_cast<std::size_t>(up_rows) * up_cols,
+                             std::numeric_limits<float>::infinity());
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        float& cell = level[static_cast<std::size_t>(r / 2) * up_cols + c / 2];
+        cell = std::min(cell, (*below)[static_cast<std::size_t>(r) * cols + c]);
+      }
+    }
+    view.min_levels.push_back(std::move(level));
+    view.level_cols.push_back(up_cols);
+    below = &view.min_levels.back();
+    rows = up_rows;
+    cols = up_cols;
+  }
+  for (int c = 0; c < view.cols; ++c) {
+    const double az = view.az0 + (c + 0.5) * view.bin_rad;
+    view.cos_az.push_back(std::cos(az));
+    view.sin_az.push_back(std::sin(az));
+  }
+  for (int r = 0; r < view.rows; ++r) {
+    const double el = view.el0 + (r + 0.5) * view.bin_rad;
+    view.cos_el.push_back(std::cos(el));
+    view.sin_el.push_back(std::sin(el));
+  }
   views_.push_back(std::move(view));
 }
 
@@ -178,22 +209,45 @@ bool ObservedSpace::ballObservedIn(const View& view, const Eigen::Vector3d& c_W,
   const double r0 = row(el - alpha);
   const double r1 = row(el + alpha);
   if (c0 < 0 || r0 < 0 || c1 >= view.cols || r1 >= view.rows) return false;
-  // Every ray through the ball must have measured beyond where it leaves the ball, by the
-  // margin. A bin stands for the rays of its footprint: its centre ray is tested against the
-  // ball grown by the footprint's half diagonal at the ball's range.
+  const auto r_lo = static_cast<int>(r0);
+  const auto r_hi = static_cast<int>(r1);
+  const auto c_lo = static_cast<int>(c0);
+  const auto c_hi = static_cast<int>(c1);
+  // Far from every surface: the nearest depth over the cells of a coarse level that cover the
+  // bins is beyond the ball's far side by the margin.
+  const auto far_side = static_cast<float>(range + radius_m + view.margin_m);
+  {
+    int k = 0;
+    while ((r_hi >> k) - (r_lo >> k) > 1 || (c_hi >> k) - (c_lo >> k) > 1) ++k;
+    const std::vector<float>& level = k == 0 ? view.depth_m : view.min_levels[k - 1];
+    const int cols = k == 0 ? view.cols : view.level_cols[k - 1];
+    float nearest = std::numeric_limits<float>::infinity();
+    for (int r = r_lo >> k; r <= r_hi >> k; ++r) {
+      for (int c = c_lo >> k; c <= c_hi >> k; ++c) {
+        nearest = std::min(nearest, level[static_cast<std::size_t>(r) * cols + c]);
+      }
+    }
+    if (nearest >= far_side) return true;
+  }
+  // Otherwise every ray through the ball must have measured beyond where it leaves the ball,
+  // by the margin. A bin stands for the rays of its footprint: its centre ray is tested
+  // against the ball grown by the footprint's half diagonal at the ball's range.
   const double grown = radius_m + 0.71 * view.bin_rad * (range + radius_m);
   const double grown2 = grown * grown;
-  for (auto r = static_cast<int>(r0); r <= static_cast<int>(r1); ++r) {
-    const double el_bin = view.el0 + (r + 0.5) * view.bin_rad;
-    const double cos_el = std::cos(el_bin);
-    const double sin_el = std::sin(el_bin);
+  const double vf = v.dot(view.forward);
+  const double vl = v.dot(view.left);
+  const double vu = v.dot(view.up);
+  const double v2 = v.squaredNorm();
+  for (int r = r_lo; r <= r_hi; ++r) {
+    const double ce = view.cos_el[static_cast<std::size_t>(r)];
+    const double up = view.sin_el[static_cast<std::size_t>(r)] * vu;
     const float* bins = view.depth_m.data() + static_cast<std::size_t>(r) * view.cols;
-    for (auto c = static_cast<int>(c0); c <= static_cast<int>(c1); ++c) {
-      const double az_bin = view.az0 + (c + 0.5) * view.bin_rad;
-      const Eigen::Vector3d d = cos_el * std::cos(az_bin) * view.forward +
-                                cos_el * std::sin(az_bin) * view.left + sin_el * view.up;
-      const double along = d.dot(v);
-      const double miss2 = v.squaredNorm() - along * along;
+    for (int c = c_lo; c <= c_hi; ++c) {
+      if (bins[c] >= far_side) continue;  // beyond the whole ball
+      const double along = ce * (view.cos_az[static_cast<std::size_t>(c)] * vf +
+                                 view.sin_az[static_cast<std::size_t>(c)] * vl) +
+                           up;
+      const double miss2 = v2 - along * along;
       if (miss2 >= grown2) continue;  // this bin's rays pass beside the ball
       const double leaves = along + std::sqrt(grown2 - miss2);
       if (bins[c] < static_cast<float>(leaves + view.margin_m)) return false;

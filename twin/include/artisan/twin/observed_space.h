@@ -77,6 +77,12 @@ class ObservedSpace {
     double margin_m = 0.0;
     /// Free depth per bin (row-major over elevation, azimuth), metres; 0 = nothing observed.
     std::vector<float> depth_m;
+    /// Coarser levels: level k + 1 holds the minimum of each 2 x 2 block of level k (level 0
+    /// is depth_m), so that a ball far from every surface is accepted from a few cells.
+    std::vector<std::vector<float>> min_levels;
+    std::vector<int> level_cols;
+    /// cos and sin of each bin column's azimuth and each bin row's elevation (their centres).
+    std::vector<double> cos_az, sin_az, cos_el, sin_el;
   };
   [[nodiscard]] static bool ballObservedIn(const View& view, const Eigen::Vector3d& c_W,
                                            double radius_m);
