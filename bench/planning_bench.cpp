@@ -99,9 +99,9 @@ std::shared_ptr<const twin::ObservedSpace> rackView() {
   return space;
 }
 
-void BM_PlanRRTConnect(benchmark::State& state) {
+/// RRTConnect queries on the rack, a new seed each.
+void planQueries(benchmark::State& state, planning::PlannerParams params) {
   const RackProblem& p = rack();
-  planning::PlannerParams params;
   std::uint32_t seed = 1;
   for (auto _ : state) {
     params.seed = seed++;
@@ -110,6 +110,8 @@ void BM_PlanRRTConnect(benchmark::State& state) {
     benchmark::DoNotOptimize(result.path_length_rad);
   }
 }
+
+void BM_PlanRRTConnect(benchmark::State& state) { planQueries(state, {}); }
 BENCHMARK(BM_PlanRRTConnect)->Unit(benchmark::kMillisecond);
 
 void BM_StateValidity(benchmark::State& state) {
@@ -131,16 +133,9 @@ void BM_StateValidityObserved(benchmark::State& state) {
 BENCHMARK(BM_StateValidityObserved)->Unit(benchmark::kMicrosecond);
 
 void BM_PlanRRTConnectObserved(benchmark::State& state) {
-  const RackProblem& p = rack();
   planning::PlannerParams params;
   params.observed_space = rackView();
-  std::uint32_t seed = 1;
-  for (auto _ : state) {
-    params.seed = seed++;
-    const auto result = planning::plan(p.arm, p.world, p.request, params);
-    if (!result.solved()) state.SkipWithError(result.reason.c_str());
-    benchmark::DoNotOptimize(result.path_length_rad);
-  }
+  planQueries(state, params);
 }
 BENCHMARK(BM_PlanRRTConnectObserved)->Unit(benchmark::kMillisecond);
 
