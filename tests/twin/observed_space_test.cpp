@@ -176,6 +176,8 @@ TEST(ObservedSpace, BadInputThrowsWithTheValue) {
   EXPECT_EQ(space.views(), 0u);
   EXPECT_FALSE(space.ballObserved({2.0, 0.0, 0.0}, 0.1));  // no view: nothing observed
   EXPECT_THROW((void)space.ballObserved({std::nan(""), 0.0, 0.0}, 0.1), Error);
+  // A capsule of 1 km and 1 mm would be 10^6 balls: refused rather than left to run.
+  EXPECT_THROW((void)space.capsuleObserved({{0, 0, 0}, {1000, 0, 0}, 0.001}), Error);
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ void ObservedSpace::addView(const modeling::RangeImage& image, double sigma_m,
   ARTISAN_THROW_UNLESS(returns > 0, "observed space: the view has no return");
   view.forward = sum.normalized();
   // Left and up about the mean ray: up as near F's z as the forward direction allows.
-  Eigen::Vector3d up_hint =
+  const Eigen::Vector3d up_hint =
       std::abs(view.forward.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitX();
   view.left = up_hint.cross(view.forward).normalized();
   view.up = view.forward.cross(view.left);
@@ -272,6 +272,10 @@ bool ObservedSpace::capsuleObserved(const Capsule& capsule) const {
   // Balls one radius apart (at least a millimetre) along the segment, each enclosing its
   // stretch of the capsule: radius sqrt(rho^2 + (h / 2)^2) for spacing h <= rho.
   const double rho = std::max(capsule.radius_m, 1e-3);
+  ARTISAN_THROW_UNLESS(std::isfinite(length) && std::isfinite(capsule.radius_m) &&
+                           capsule.radius_m >= 0 && length <= 1e5 * rho,
+                       "observed space: bad capsule (length ", length, " m, radius ",
+                       capsule.radius_m, " m)");
   const auto steps = static_cast<int>(std::ceil(length / rho));
   const double h = steps > 0 ? length / steps : 0.0;
   const double ball = std::sqrt(capsule.radius_m * capsule.radius_m + 0.25 * h * h);

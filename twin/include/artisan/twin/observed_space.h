@@ -45,7 +45,7 @@ struct ObservedSpaceParams {
   double range_margin_sigmas = 3.0;
 };
 
-/// Move-only value; queries are const and thread-safe.
+/// A value (copyable); queries are const and thread-safe.
 class ObservedSpace {
  public:
   /// Adds a view: `image` an organized range image from one pose (rays and ranges in W, NaN
