@@ -117,30 +117,29 @@ std::optional<double> floorUnder(const twin::WorldModel& world, const Eigen::Vec
   return floor_z;
 }
 
-/// The pipe the arm will approach: the reconstructed cylinder with the most points among those
-/// of pipe size (radius <= kMaxPipeRadius_m: 8" insulated lines), else among all cylinders
-/// (tanks).
-int targetCylinder(const twin::WorldModel& world) {
+/// The cylinders the arm may approach, in order of preference: those of pipe size (radius <=
+/// kMaxPipeRadius_m: 8" insulated lines) before the others (tanks), each group by point count,
+/// most first.
+std::vector<int> targetCylinders(const twin::WorldModel& world) {
   constexpr double kMaxPipeRadius_m = 0.15;
-  int best = -1;
-  std::size_t best_points = 0;
-  bool best_is_pipe = false;
+  std::vector<int> targets;
   for (std::size_t i = 0; i < world.primitives.size(); ++i) {
-    const auto& p = world.primitives[i].primitive;
-    const auto* cyl = std::get_if<modeling::CylinderPrimitive>(&p.shape);
-    if (cyl == nullptr) continue;
-    const bool is_pipe = cyl->radius_m <= kMaxPipeRadius_m;
-    if ((is_pipe && !best_is_pipe) || (is_pipe == best_is_pipe && p.point_count > best_points)) {
-      best = static_cast<int>(i);
-      best_points = p.point_count;
-      best_is_pipe = is_pipe;
-    }
+    if (std::holds_alternative<modeling::CylinderPrimitive>(world.primitives[i].primitive.shape))
+      targets.push_back(static_cast<int>(i));
   }
-  return best;
+  const auto key = [&](int i) {
+    const auto& p = world.primitives[static_cast<std::size_t>(i)].primitive;
+    const bool is_pipe =
+        std::get<modeling::CylinderPrimitive>(p.shape).radius_m <= kMaxPipeRadius_m;
+    return std::pair{!is_pipe, -static_cast<std::int64_t>(p.point_count)};
+  };
+  std::stable_sort(targets.begin(), targets.end(), [&](int a, int b) { return key(a) < key(b); });
+  return targets;
 }
 
 struct Placement {
   bool ok = false;
+  int target = -1;  ///< the cylinder approached (index in the world model)
   std::string reason;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   Eigen::VectorXd q_start, q_goal;
@@ -161,17 +160,13 @@ double distanceToCylinderSurface(const modeling::CylinderPrimitive& c, const Eig
 }
 
 /// Chooses, from the reconstructed model only, where the arm stands (on the floor between the
-/// scanner and the target pipe), a start configuration (the middle of the joint ranges, or the
-/// first collision-free sample) and a goal whose tool point is nearest the target pipe.
+/// scanner and cylinder `target`, or around it), a start configuration (the middle of the
+/// joint ranges) and a goal whose tool point is nearest the target.
 Placement placeRobot(planning::RobotModel& robot, const twin::CollisionWorld& world,
-                     const twin::ObservedSpace* observed, const twin::WorldModel& model,
+                     const twin::ObservedSpace* observed, const twin::WorldModel& model, int target,
                      const Eigen::Isometry3d& X_WS, std::uint64_t seed) {
   Placement placement;
-  const int target = targetCylinder(model);
-  if (target < 0) {
-    placement.reason = "the model has no cylinder to approach";
-    return placement;
-  }
+  placement.target = target;
   const auto& pipe =
       std::get<modeling::CylinderPrimitive>(model.primitives[target].primitive.shape);
   const Eigen::Vector3d p_WS = X_WS.translation();
@@ -379,8 +374,20 @@ void runDemo(const DemoOptions& o) {
   const fs::path robot_path =
       o.robot.empty() ? fs::path(sourceDir()) / "robots" / "artisan_arm.urdf" : fs::path(o.robot);
   planning::RobotModel robot = planning::loadRobot(robot_path);
-  const Placement placement =
-      placeRobot(robot, collision, observed.get(), world, pose.X_WS, o.seed);
+  // The preferred target; the next one where the arm finds no place to stand by it. (Taking,
+  // instead, the target the tool gets nearest took the arm among the tanks' 1/4" lines, which
+  // the scanner cannot see: 3 of 10 IODOX demos hit one, against 1 of 10 this way; README.)
+  Placement placement;
+  placement.reason = "the model has no cylinder to approach";
+  const std::vector<int> targets = targetCylinders(world);
+  for (const int target : targets) {
+    placement = placeRobot(robot, collision, observed.get(), world, target, pose.X_WS, o.seed);
+    if (placement.ok) break;
+  }
+  if (placement.ok) robot.setBasePose(placement.X_WB);
+  if (!placement.ok && targets.size() > 1) {
+    placement.reason += " (for each of the " + std::to_string(targets.size()) + " cylinders)";
+  }
   json plan_json;
   if (!placement.ok) {
     say(o, "  plan:   not attempted: %s\n", placement.reason.c_str());
@@ -394,19 +401,22 @@ void runDemo(const DemoOptions& o) {
     const planning::PlanResult plan =
         planning::plan(robot, collision, {placement.q_start, placement.q_goal}, planner_params);
     const double t_plan = secondsSince(t0);
-    plan_json = {{"status", planning::toString(plan.status)},
-                 {"reason", plan.reason},
-                 {"planning_time_s", plan.planning_time_s},
-                 {"goal_tool_to_pipe_m", placement.goal_tool_to_pipe_m}};
+    plan_json = {
+        {"status", planning::toString(plan.status)},
+        {"reason", plan.reason},
+        {"planning_time_s", plan.planning_time_s},
+        {"goal_tool_to_pipe_m", placement.goal_tool_to_pipe_m},
+        {"target", world.primitives[static_cast<std::size_t>(placement.target)].primitive.id}};
     if (!plan.solved()) {
       say(o, "  plan:   %s: %s  (%.2f s)\n", planning::toString(plan.status).c_str(),
           plan.reason.c_str(), t_plan);
     } else {
       planning::savePath(plan.path, out / "path.json");
-      say(o,
-          "  plan:   %s, %zu waypoints, %.2f rad, tool ends %.3f m from the pipe  (%.2f s) -> %s\n",
+      say(o, "  plan:   %s, %zu waypoints, %.2f rad, tool ends %.3f m from %s  (%.2f s) -> %s\n",
           planning::toString(plan.status).c_str(), plan.path.waypoints.size(), plan.path_length_rad,
-          placement.goal_tool_to_pipe_m, t_plan, (out / "path.json").c_str());
+          placement.goal_tool_to_pipe_m,
+          world.primitives[static_cast<std::size_t>(placement.target)].primitive.id.c_str(), t_plan,
+          (out / "path.json").c_str());
       t0 = std::chrono::steady_clock::now();
       const planning::TruthCheckResult check =
           planning::checkPathAgainstTruth(robot, scene, plan.path, {});

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 
 #include "../test_files.h"
 #include "artisan/planning/path_io.h"
@@ -160,6 +161,30 @@ TEST(Demo, IodoxPlanStaysInTheObservedSpaceAndClearsTheTruth) {
   ASSERT_EQ(report["plan"]["status"], "solved") << report["plan"].dump();
   EXPECT_TRUE(report["plan"]["truth_collision_free"].get<bool>()) << report["plan"].dump();
   EXPECT_GT(report["plan"]["truth_min_clearance_m"].get<double>(), 0.0);
+}
+
+// From `west` the space about the preferred pipe is hidden (no spot on a seen floor where the
+// arm's middle pose stays in the observed space, on the line from the scanner or around it):
+// the demo approaches the next cylinder instead of giving up.
+TEST(Demo, IodoxWestApproachesTheNextCylinderWhenThePreferredHasNoPlace) {
+  const fs::path dir = freshDir("demo_iodox_west");
+  ASSERT_EQ(run("demo --view west -o " + dir.string()), 0);
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(in);
+  ASSERT_EQ(report["plan"]["status"], "solved") << report["plan"].dump();
+  const auto world = artisan::twin::loadWorld(dir / "world.json");
+  std::string first_pipe;  // the demo's first choice: the pipe-size cylinder with most points
+  std::size_t most = 0;
+  for (const auto& wp : world.primitives) {
+    const auto* c = std::get_if<artisan::modeling::CylinderPrimitive>(&wp.primitive.shape);
+    if (c != nullptr && c->radius_m <= 0.15 && wp.primitive.point_count > most) {
+      most = wp.primitive.point_count;
+      first_pipe = wp.primitive.id;
+    }
+  }
+  ASSERT_FALSE(first_pipe.empty());
+  EXPECT_NE(report["plan"]["target"].get<std::string>(), first_pipe) << report["plan"].dump();
+  EXPECT_LT(report["plan"]["goal_tool_to_pipe_m"].get<double>(), 0.5) << report["plan"].dump();
 }
 
 TEST(Cli, BadInputIsAOneLineErrorAndNoOutput) {
