@@ -130,22 +130,23 @@ TEST(ObservedSpace, HiddenBehindAnOccluder) {
   EXPECT_FALSE(space.ballObserved({3.0, 3.5, 0.0}, 0.1));  // behind the side view's wall
 }
 
-TEST(ObservedSpace, APixelWithoutReturnIsUnknownUnlessItsNeighboursReachFarther) {
+TEST(ObservedSpace, ARayWithoutReturnIsUnknownAlongIt) {
+  // The rays within `hole_rad` of the axis returned nothing (a dropout; a dark or sub-pixel
+  // object in front of the wall would look the same): what lies along them is unknown, even
+  // for one pixel among returns, while balls beside them stay observed.
   const Eigen::Vector3d p_WS = Eigen::Vector3d::Zero();
-  // Rays within 2 degrees of the axis returned nothing (a dropout, about 9 pixels across).
-  const auto with_hole = [&](double hole_rad) {
+  for (const double hole_rad : {0.035, 0.007}) {  // 9 x 9 pixels; the 2 x 2 about the axis
+    SCOPED_TRACE(hole_rad);
     ObservedSpace space;
     space.addView(view(p_WS, Eigen::Vector3d::UnitX(), 128, 0.5236,
                        [&](const Eigen::Vector3d& d) {
-                         if (std::acos(d.x()) < hole_rad) return std::nan("");
+                         if (std::acos(std::min(1.0, d.x())) < hole_rad) return std::nan("");
                          return toPlaneX(p_WS, d, 5.0);
                        }),
                   0.01);
-    return space;
-  };
-  EXPECT_FALSE(with_hole(0.035).ballObserved({2.0, 0.0, 0.0}, 0.01));
-  // One pixel without a return among returns: free to its neighbours' (nearest) range.
-  EXPECT_TRUE(with_hole(0.001).ballObserved({2.0, 0.0, 0.0}, 0.01));
+    EXPECT_FALSE(space.ballObserved({2.0, 0.0, 0.0}, 0.01));
+    EXPECT_TRUE(space.ballObserved({2.0, 0.3, 0.0}, 0.01));
+  }
 }
 
 TEST(ObservedSpace, BadInputThrowsWithTheValue) {

@@ -120,25 +120,11 @@ void ObservedSpace::addView(const modeling::RangeImage& image, double sigma_m,
   view.cols = static_cast<int>(std::ceil(az_span / view.bin_rad)) + 1;
   view.rows = static_cast<int>(std::ceil(el_span / view.bin_rad)) + 1;
   view.depth_m.assign(static_cast<std::size_t>(view.cols) * view.rows, -1.0F);
-  // A pixel seen but without a range (a return in too few frames, a mixed pixel dropped at a
-  // silhouette) was passed by its neighbours' rays: free to the nearest of their ranges. One
-  // with no neighbouring range is unknown along its ray (0).
-  const auto freeDepth = [&](std::size_t i) {
-    if (image.valid(i)) return std::max(0.0F, image.range_m[i]);
-    const int row = static_cast<int>(i) / image.width;
-    const int col = static_cast<int>(i) % image.width;
-    float nearest = std::numeric_limits<float>::infinity();
-    for (int r = std::max(0, row - 1); r <= std::min(image.height - 1, row + 1); ++r) {
-      for (int c = std::max(0, col - 1); c <= std::min(image.width - 1, col + 1); ++c) {
-        const std::size_t j = image.index(r, c);
-        if (image.valid(j)) nearest = std::min(nearest, image.range_m[j]);
-      }
-    }
-    return std::isfinite(nearest) ? std::max(0.0F, nearest) : 0.0F;
-  };
   for (std::size_t i = 0; i < image.size(); ++i) {
     if (!ray_ok(i)) continue;
-    const float depth = freeDepth(i);
+    // A ray without a range (no return in enough frames: a dropout, a dark or sub-pixel
+    // object, a mixed pixel flickering at a silhouette) tells nothing of what lies along it.
+    const float depth = image.valid(i) ? std::max(0.0F, image.range_m[i]) : 0.0F;
     const double half_az = half / std::max(0.05, std::cos(dir[i].y()));
     const int c0 = std::max(0, static_cast<int>((dir[i].x() - half_az - view.az0) / view.bin_rad));
     const int c1 =

@@ -10,13 +10,13 @@
 ///
 /// Each view is binned as a depth map over directions from its sensor origin: azimuth and
 /// elevation about the mean ray, bins of `bin_px` pixel spacings, each bin holding the nearest
-/// range any pixel of that footprint measured (0 where a pixel had no return, and bins no
-/// pixel covers are unknown). A sphere is observed free in a view when every bin its cone of
-/// directions covers is known and measured beyond the sphere's far side by the margin (the
-/// range noise: a surface can lie that much nearer than its measured range). Obstacles
-/// thinner than the rays' spacing can hide between rays (a 1/2" pipe at 8 m is half a
-/// Perceptron pixel wide); no depth map can rule those out, and `artisan check` measures the
-/// clearance against the truth.
+/// range any pixel of that footprint measured (0 where a pixel had no return: a dropout, a
+/// dark or sub-pixel object, a flickering mixed pixel; bins no pixel covers are unknown too). A
+/// sphere is observed free in a view when every bin its cone of directions covers is known and
+/// measured beyond the sphere's far side by the margin (the range noise: a surface can lie that
+/// much nearer than its measured range). Obstacles thinner than the rays' spacing can hide between
+/// rays (a 1/2" pipe at 8 m is half a Perceptron pixel wide); no depth map can rule those out, and
+/// `artisan check` measures the clearance against the truth.
 ///
 /// Frame W is the scans' frame (the world model's). SI units.
 
