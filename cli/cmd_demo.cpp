@@ -83,8 +83,6 @@ twin::WorldModel toWorld(const modeling::ModelResult& result,
   return world;
 }
 
-/// Floor height from the model: the lowest near-horizontal plane below the sensor, else the
-/// sensor's own height minus nothing (z = 0 plane assumed only when no floor is seen).
 /// The height of the floor under (x, y): of the horizontal planes below the sensor (normal
 /// within 14 degrees of z) whose boundary encloses (x, y) seen from above, the one with the
 /// most points; none when no such plane does (the scan saw no floor there to stand on).
