@@ -42,7 +42,8 @@ struct ModelOptions {
   bool merge_backoff = false;
   bool plane_along_rays = false;
   bool corner_along_rays = false;
-  bool trimmed_refit = false;
+  bool trimmed_refit = false;  ///< accepted, the default
+  bool no_trimmed_refit = false;
   double sigma_m = 0.0;
 };
 
@@ -92,7 +93,9 @@ void runModel(const ModelOptions& o) {
   params.merge_backoff.enabled = o.merge_backoff;
   params.extraction.plane_residuals_along_rays = o.plane_along_rays;
   params.extraction.corner_residuals_along_rays = o.corner_along_rays;
-  params.extraction.trimmed_refit = o.trimmed_refit;
+  ARTISAN_THROW_UNLESS(!(o.trimmed_refit && o.no_trimmed_refit),
+                       "--trimmed-refit and --no-trimmed-refit contradict each other");
+  params.extraction.trimmed_refit = !o.no_trimmed_refit;
   if (!o.roi.empty()) {
     const std::vector<double> v = parseNumberList(o.roi, 4, "--roi");
     for (double x : v) {
@@ -399,10 +402,13 @@ void addModelCommand(CLI::App& app) {
                 "Also reject a cylinder that two planes meeting at a corner explain better along "
                 "the rays (a square post seen nearly face-on); fewer false cylinders with "
                 "--region-split, and thin pipes lost (README)");
+  cmd->add_flag("--no-trimmed-refit", options->no_trimmed_refit,
+                "Do not fit a cylinder rejected by its own tests again without the region's "
+                "stray points (least trimmed squares: a post's strip merged into a pipe's "
+                "region; on by default, README), for comparisons");
   cmd->add_flag("--trimmed-refit", options->trimmed_refit,
-                "Fit a cylinder rejected by its own tests again without the region's stray "
-                "points (least trimmed squares: a post's strip merged into a pipe's region); "
-                "more pipes found, and the e2e elbow lost to the pipe it joins (README)");
+                "The trimmed refit (the default since session 13; kept for scripts that ask "
+                "for it)");
   cmd->add_option("-o,--output", options->output, "World model JSON to write")->required();
   cmd->callback([options] { runModel(*options); });
 }

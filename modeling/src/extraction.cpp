@@ -578,6 +578,33 @@ CylinderFitResult judgeFit(Refined& best, const std::vector<Eigen::Vector3d>& po
   if (trimmed) {
     out.inlier.resize(n);
     for (std::size_t i = 0; i < n; ++i) out.inlier[i] = counts(i) ? 1 : 0;
+    // ExtractionParams::trimmed_end_zone_fraction: strays mostly past an end mean the region
+    // runs on into what the pipe turns into, not that something crosses it.
+    if (params.trimmed_end_zone_fraction > 0.0) {
+      std::vector<double> along;
+      along.reserve(on.size());
+      for (const auto& p : on) along.push_back((p - model.point).dot(model.axis));
+      std::sort(along.begin(), along.end());
+      const auto at = [&](double q) {
+        return along[static_cast<std::size_t>(q * static_cast<double>(along.size() - 1))];
+      };
+      const double t_lo = at(params.trimmed_end_zone_fraction);
+      const double t_hi = at(1.0 - params.trimmed_end_zone_fraction);
+      std::size_t strays = 0;
+      std::size_t at_ends = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (counts(i)) continue;
+        ++strays;
+        const double t = (points[i] - model.point).dot(model.axis);
+        at_ends += t < t_lo || t > t_hi ? 1 : 0;
+      }
+      if (2 * at_ends > strays) {
+        return reject("the stray points continue past an end of the pipe (" +
+                      std::to_string(at_ends) + " of " + std::to_string(strays) +
+                      " beyond the outer " + format(params.trimmed_end_zone_fraction) +
+                      " of its inliers): it turns or ends there");
+      }
+    }
   }
   out.ok = true;
   return out;
@@ -812,11 +839,14 @@ CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points,
   ARTISAN_THROW_UNLESS(
       params.trim_sigma > params.huber_sigma && params.trimmed_samples >= 1 &&
           params.min_trimmed_inlier_fraction > 0 && params.min_trimmed_inlier_fraction <= 1 &&
-          params.max_trimmed_rms_sigma > 0,
+          params.max_trimmed_rms_sigma > 0 && params.trimmed_end_zone_fraction >= 0 &&
+          params.trimmed_end_zone_fraction < 0.5,
       "trimmed cylinder fit: need trim_sigma > huber_sigma, trimmed_samples >= 1, "
-      "0 < min_trimmed_inlier_fraction <= 1 and max_trimmed_rms_sigma > 0, got ",
+      "0 < min_trimmed_inlier_fraction <= 1, max_trimmed_rms_sigma > 0 and "
+      "0 <= trimmed_end_zone_fraction < 0.5, got ",
       params.trim_sigma, " (huber ", params.huber_sigma, "), ", params.trimmed_samples, ", ",
-      params.min_trimmed_inlier_fraction, ", ", params.max_trimmed_rms_sigma);
+      params.min_trimmed_inlier_fraction, ", ", params.max_trimmed_rms_sigma, ", ",
+      params.trimmed_end_zone_fraction);
   const std::size_t n = points.size();
   const FitStart start = startFit(points, params);
   if (!start.reason.empty()) return reject(start.reason);

@@ -93,8 +93,8 @@ struct OptionRun {
 };
 inline void scanModelEvalWithOption(const std::string& scene, const std::string& tag,
                                     const std::string& scan_args, const std::string& option,
-                                    OptionRun& out) {
-  scanModelEvalScene(scene, tag, scan_args, "", "", out.plain);
+                                    OptionRun& out, const std::string& plain_args = "") {
+  scanModelEvalScene(scene, tag, scan_args, plain_args, "", out.plain);
   if (out.plain.eval.is_null()) return;
   const std::string d = out.plain.dir.string();
   if (runCli("model " + d + "/frame-*.pcd " + option + " -o " + d +

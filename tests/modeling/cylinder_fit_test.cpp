@@ -173,6 +173,37 @@ TEST(FitCylinderTrimmed, LeavesOutAPostStripMergedIntoThePipe) {
   EXPECT_GT(standard_lost, 0);
 }
 
+// Strays past an end: the pipe's region runs on into a bend (tests/e2e/elbow.yaml: the
+// horizontal pipe's region holds the start of its elbow). Past y = 0.7 m the surface drops
+// away as a bend of major radius 0.25 m does. The trimmed fit leaves those points out but
+// would run its cylinder on into the bend; it is rejected, and kept only with the test off.
+TEST(FitCylinderTrimmed, StraysContinuingPastAnEndAreABendNotACrossing) {
+  const double radius = 0.08;
+  const double sigma = 0.015;
+  std::vector<Eigen::Vector3d> pts = pipePoints(radius, sigma, 3, 0.2);
+  std::size_t bent = 0;
+  for (Eigen::Vector3d& p : pts) {
+    if (p.y() <= 0.7) continue;
+    p.z() -= (p.y() - 0.7) * (p.y() - 0.7) / (2 * 0.25);
+    ++bent;
+  }
+  ASSERT_GT(bent, 20u);
+  ExtractionParams params;
+  const CylinderFitResult fit = fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), sigma, params);
+  EXPECT_FALSE(fit.ok);
+  EXPECT_NE(fit.reason.find("continue past an end"), std::string::npos) << fit.reason;
+  // With the test off the cylinder is kept, and the bend's inliers have pulled it: its radius
+  // (measured 0.114 m for 0.08) and its extent, which runs on past y = 0.8 m into the bend.
+  params.trimmed_end_zone_fraction = 0.0;
+  const CylinderFitResult kept = fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), sigma, params);
+  ASSERT_TRUE(kept.ok) << kept.reason;
+  const CylinderPrimitive& c = kept.cylinder;
+  const double far_y = std::max(c.axis_point_F.y() + c.extent_min_m * c.axis_direction_F.y(),
+                                c.axis_point_F.y() + c.extent_max_m * c.axis_direction_F.y());
+  EXPECT_GT(far_y, 0.8);
+  EXPECT_GT(std::abs(c.radius_m - radius), 0.01);
+}
+
 TEST(FitCylinderTrimmed, BadParamsThrowWithTheValue) {
   const auto pts = pipePoints(0.08, 0.015, 1, 0.2);
   ExtractionParams params;
@@ -183,6 +214,10 @@ TEST(FitCylinderTrimmed, BadParamsThrowWithTheValue) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("1.5"), std::string::npos) << e.what();
   }
+  params = {};
+  params.trimmed_end_zone_fraction = 0.5;
+  EXPECT_THROW((void)fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), 0.015, params),
+               std::exception);
 }
 
 // A flat face with strays is no cylinder, trimmed or not.

@@ -152,8 +152,16 @@ struct ExtractionParams {
   /// fitted again by fitCylinderTrimmed, and that fit is judged by the same tests on the points
   /// it explains, the plane and corner rivals included. Measured on the testbed at the paper's
   /// noise: a 42-pixel strip of a post below pipe B (748 points) pulled the least-squares fit
-  /// to a radius of 562 m.
-  bool trimmed_refit = false;
+  /// to a radius of 562 m. On by default since session 13, with trimmed_end_zone_fraction.
+  bool trimmed_refit = true;
+  /// ... and a trimmed fit is rejected when most of its stray points lie at an end: beyond the
+  /// first or last this fraction of its inliers along the axis. Strays from something that
+  /// crosses the pipe (a post, a support, a branch) lie along it; strays that continue past an
+  /// end are where the pipe turns or ends (an elbow's bend, a reducer, a flange), and the
+  /// trimmed cylinder would run on into them. Range [0, 0.5); 0 turns the test off. Default
+  /// 0.1 (tests/e2e/elbow.yaml: all 10 strays of the horizontal pipe's region at its bend end;
+  /// the testbed's pipe B: its post strip within its length).
+  double trimmed_end_zone_fraction = 0.1;
   /// Its gate: points farther than this many sigmas of their noise from the trimmed fit's model
   /// are left out of it. > huber_sigma. Default 4: a Gaussian residual passes it but for 6e-5.
   double trim_sigma = 4.0;
