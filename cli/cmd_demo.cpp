@@ -21,6 +21,7 @@
 
 #include "artisan/common/atomic_file.h"
 #include "artisan/common/cancel.h"
+#include "artisan/common/convex_hull.h"
 #include "artisan/common/error.h"
 #include "artisan/modeling/reconstruct.h"
 #include "artisan/modeling/unexplained.h"
@@ -95,20 +96,11 @@ std::optional<double> floorUnder(const twin::WorldModel& world, const Eigen::Vec
     if (plane == nullptr || std::abs(plane->normal_F.z()) < 0.97) continue;
     const double z = plane->offset_m / plane->normal_F.z();
     if (z >= p_WS.z() || wp.primitive.point_count <= most) continue;
-    // Inside the boundary (a convex polygon): (x, y) on one side of every edge.
-    const auto& b = plane->boundary_F;
-    if (b.size() < 3) continue;
-    int sign = 0;
-    bool inside = true;
-    for (std::size_t k = 0; k < b.size() && inside; ++k) {
-      const Eigen::Vector3d& p = b[k];
-      const Eigen::Vector3d& q = b[(k + 1) % b.size()];
-      const double cross = (q.x() - p.x()) * (y - p.y()) - (q.y() - p.y()) * (x - p.x());
-      const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
-      if (s != 0 && sign != 0 && s != sign) inside = false;
-      if (s != 0) sign = s;
-    }
-    if (!inside) continue;
+    // Inside the boundary (a convex polygon), seen from above.
+    if (plane->boundary_F.size() < 3) continue;
+    std::vector<Eigen::Vector2d> outline;
+    for (const Eigen::Vector3d& b : plane->boundary_F) outline.emplace_back(b.x(), b.y());
+    if (!insideConvexPolygon2d(outline, Eigen::Vector2d(x, y))) continue;
     floor_z = z;
     most = wp.primitive.point_count;
   }

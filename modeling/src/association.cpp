@@ -402,16 +402,6 @@ double vertexSigmaAt(const GridMesh& mesh, std::size_t i) {
   return (mesh.sigma_m > 0 ? mesh.vertex_sigma_m / mesh.sigma_m : 1.0) * mesh.sigmaAt(i);
 }
 
-/// Inside (or on) a counter-clockwise convex polygon of at least 3 vertices.
-bool insideConvex(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& q) {
-  for (std::size_t k = 0; k < hull.size(); ++k) {
-    const Eigen::Vector2d& a = hull[k];
-    const Eigen::Vector2d& b = hull[(k + 1) % hull.size()];
-    if ((b - a).x() * (q - a).y() - (b - a).y() * (q - a).x() < 0) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& primitives,
@@ -544,7 +534,8 @@ std::vector<CoplanarPlaneMerge> mergeCoplanarPlanes(std::vector<Primitive>& prim
         if (cos_in < params.min_incidence_cos) continue;
         const double t = sensor_height / cos_in;  // range to the plane along the ray
         const Eigen::Vector3d d = mesh.p_FS + t * ray[i] - joined.origin_F;
-        if (!insideConvex(joined.hull, Eigen::Vector2d(d.dot(joined.u_F), d.dot(joined.v_F))))
+        if (!insideConvexPolygon2d(joined.hull,
+                                   Eigen::Vector2d(d.dot(joined.u_F), d.dot(joined.v_F))))
           continue;
         ++rays;
         if (range[i] > t + 3.0 * mesh.sigmaAt(i)) ++beyond;

@@ -83,10 +83,11 @@ inline const nlohmann::json* cylinderRow(const nlohmann::json& eval, const std::
   return nullptr;
 }
 
-/// An opt-in `artisan model` option against the default chain on the same frames: `scene`
-/// scanned once (`scan_args`), modelled and evaluated without the option into `plain`
-/// (scanModelEvalScene) and with `option` into `with_option` (world-option.json,
-/// eval-option.json in plain.dir). A failing step is a test failure and leaves its eval null.
+/// An `artisan model` option against a plain chain on the same frames: `scene` scanned once
+/// (`scan_args`), modelled with `plain_args` (default: none, the default chain) and evaluated
+/// into `plain` (scanModelEvalScene), and with `option` instead into `with_option`
+/// (world-option.json, eval-option.json in plain.dir). A failing step is a test failure and
+/// leaves its eval null.
 struct OptionRun {
   ChainRun plain;
   nlohmann::json with_option;
@@ -111,9 +112,9 @@ inline void scanModelEvalWithOption(const std::string& scene, const std::string&
   out.with_option = nlohmann::json::parse(in);
 }
 
-/// The opt-in detectors' e2e claim on one scan: the default chain misses `object`, `option`
-/// finds it with its radius within `tolerance_m` of the truth, `also_found` stays found, and
-/// the option adds no false cylinder.
+/// The detectors' e2e claim on one scan: the plain chain misses `object`, the chain with the
+/// option (named `option` in the printout) finds it with its radius within `tolerance_m` of
+/// the truth, `also_found` stays found, and there is no false cylinder with the option.
 inline void expectOptionFindsWhatTheDefaultMisses(const OptionRun& run, const std::string& option,
                                                   const std::string& object, double tolerance_m,
                                                   const std::string& also_found) {
@@ -123,7 +124,7 @@ inline void expectOptionFindsWhatTheDefaultMisses(const OptionRun& run, const st
   const nlohmann::json* on = cylinderRow(run.with_option, object);
   ASSERT_NE(plain, nullptr);
   ASSERT_NE(on, nullptr);
-  // The premise: the default chain misses it on this scan.
+  // The premise: the plain chain misses it on this scan.
   EXPECT_FALSE(plain->at("found").get<bool>());
   ASSERT_TRUE(on->at("found").get<bool>());
   const double error_m = on->at("radius_error_m").get<double>();

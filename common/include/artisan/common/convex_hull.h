@@ -32,4 +32,20 @@ inline std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> po
   return hull;
 }
 
+/// Whether q is inside or on a convex polygon (either orientation, at least 3 vertices): on
+/// one side of, or on, every edge.
+inline bool insideConvexPolygon2d(const std::vector<Eigen::Vector2d>& polygon,
+                                  const Eigen::Vector2d& q) {
+  int side = 0;
+  for (std::size_t k = 0; k < polygon.size(); ++k) {
+    const Eigen::Vector2d& a = polygon[k];
+    const Eigen::Vector2d& b = polygon[(k + 1) % polygon.size()];
+    const double cross = (b - a).x() * (q - a).y() - (b - a).y() * (q - a).x();
+    const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
+    if (s != 0 && side != 0 && s != side) return false;
+    if (s != 0) side = s;
+  }
+  return true;
+}
+
 }  // namespace artisan
