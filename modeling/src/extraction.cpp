@@ -1267,27 +1267,67 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     // ExtractionParams::trimmed_refit: a fit its own tests rejected, tried again without the
     // region's stray points; the rivals below are then judged on the points it explains.
     std::vector<Eigen::Vector3d> inlier_pts;
+    const auto inliersOf = [&](const CylinderFitResult& trimmed) {
+      std::vector<Eigen::Vector3d> in;
+      for (std::size_t i = 0; i < fit_set->size(); ++i) {
+        if (trimmed.inlier[i] != 0) in.push_back((*fit_set)[i]);
+      }
+      return in;
+    };
+    const auto adoptTrimmed = [&](CylinderFitResult trimmed, std::vector<Eigen::Vector3d> in) {
+      inlier_pts = std::move(in);
+      fit_set = &inlier_pts;
+      n_cmp = inlier_pts.size();
+      plane_rms_cmp = rivalPlaneRms(inlier_pts);
+      cyl = std::move(trimmed);
+    };
     if (!cyl.ok && params.trimmed_refit && isOwnFitRejection(cyl.reason)) {
       CylinderFitResult trimmed =
           fitCylinderTrimmed(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
       if (trimmed.ok) {
-        for (std::size_t i = 0; i < fit_set->size(); ++i) {
-          if (trimmed.inlier[i] != 0) inlier_pts.push_back((*fit_set)[i]);
-        }
-        fit_set = &inlier_pts;
-        n_cmp = inlier_pts.size();
-        plane_rms_cmp = rivalPlaneRms(inlier_pts);
-        cyl = std::move(trimmed);
+        std::vector<Eigen::Vector3d> in = inliersOf(trimmed);
+        adoptTrimmed(std::move(trimmed), std::move(in));
       } else {
         cyl.reason += "; without stray points: " + trimmed.reason;
       }
     }
-    const double gain = gainOver(cyl.rms_m);
+    double gain = gainOver(cyl.rms_m);
+    std::string trimmed_note;
+    // A cylinder that a plane matches while it leaves more than its noise
+    // (max_trimmed_rms_sigma): a neighbour's stray points can lift its RMS to the plane's (a
+    // pipe's region with a strip of the wall behind it). Fitted again without them, it is kept
+    // when it beats the plane on the points it explains, 2 min_cylinder_points or more of them
+    // (ExtractionParams::trimmed_refit has the figures).
+    if (cyl.ok && gain < params.min_cylinder_gain && params.trimmed_refit && inlier_pts.empty() &&
+        cyl.rms_m > params.max_trimmed_rms_sigma * cmp_sigma_m) {
+      CylinderFitResult trimmed =
+          fitCylinderTrimmed(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
+      if (trimmed.ok) {
+        std::vector<Eigen::Vector3d> in = inliersOf(trimmed);
+        const std::size_t n_all = n_cmp;
+        const double plane_all = plane_rms_cmp;
+        n_cmp = in.size();
+        plane_rms_cmp = rivalPlaneRms(in);
+        const double trimmed_gain = gainOver(trimmed.rms_m);
+        if (trimmed_gain >= params.min_cylinder_gain &&
+            in.size() >= 2 * params.min_cylinder_points) {
+          adoptTrimmed(std::move(trimmed), std::move(in));
+          gain = trimmed_gain;
+        } else {
+          trimmed_note = "; without stray points: gain " + format(trimmed_gain) + " on " +
+                         std::to_string(in.size()) + " points";
+          n_cmp = n_all;
+          plane_rms_cmp = plane_all;
+        }
+      } else {
+        trimmed_note = "; without stray points: " + trimmed.reason;
+      }
+    }
     if (cyl.ok && gain < params.min_cylinder_gain) {
       cyl.ok = false;
       cyl.reason = "a plane explains the points as well: cylinder rms " + format(cyl.rms_m) +
                    " m vs plane rms " + format(plane_rms_cmp) + " m, noise " + format(cmp_sigma_m) +
-                   " m (gain " + format(gain) + ")";
+                   " m (gain " + format(gain) + ")" + trimmed_note;
     }
     // How much better the corner rival explains the fitted points than the cylinder does (RMS
     // of each), against the larger of the corner's RMS and the noise.

@@ -153,6 +153,13 @@ struct ExtractionParams {
   /// it explains, the plane and corner rivals included. Measured on the testbed at the paper's
   /// noise: a 42-pixel strip of a post below pipe B (748 points) pulled the least-squares fit
   /// to a radius of 562 m. On by default since session 13, with trimmed_end_zone_fraction.
+  /// Also (session 14) a cylinder that passes its own tests but loses to the plane while its
+  /// RMS is above max_trimmed_rms_sigma times the noise (a strip of what lies behind the pipe
+  /// lifts it to the plane's): refitted, it is kept when it beats the plane on its inliers and
+  /// they are at least 2 min_cylinder_points (a second chance needs twice the support; below
+  /// that, the fits that came back were elbows' bends). Measured on 45 scans (testbed at 6 cm,
+  /// generated cells and IODOX at 2 and 6 cm): measurable cylinders found 136 -> 142 of 219,
+  /// false cylinders 14 -> 14.
   bool trimmed_refit = true;
   /// ... and a trimmed fit is rejected when most of its stray points lie at an end: beyond the
   /// first or last this fraction of its inliers along the axis. Strays from something that
