@@ -598,7 +598,7 @@ CylinderFitResult judgeFit(Refined& best, const std::vector<Eigen::Vector3d>& po
         const double t = (points[i] - model.point).dot(model.axis);
         at_ends += t < t_lo || t > t_hi ? 1 : 0;
       }
-      if (2 * at_ends > strays) {
+      if (2 * at_ends > strays && at_ends >= params.trimmed_end_min_strays) {
         return reject("the stray points continue past an end of the pipe (" +
                       std::to_string(at_ends) + " of " + std::to_string(strays) +
                       " beyond the outer " + format(params.trimmed_end_zone_fraction) +
@@ -840,13 +840,13 @@ CylinderFitResult fitCylinderTrimmed(const std::vector<Eigen::Vector3d>& points,
       params.trim_sigma > params.huber_sigma && params.trimmed_samples >= 1 &&
           params.min_trimmed_inlier_fraction > 0 && params.min_trimmed_inlier_fraction <= 1 &&
           params.max_trimmed_rms_sigma > 0 && params.trimmed_end_zone_fraction >= 0 &&
-          params.trimmed_end_zone_fraction < 0.5,
+          params.trimmed_end_zone_fraction < 0.5 && params.trimmed_end_min_strays >= 1,
       "trimmed cylinder fit: need trim_sigma > huber_sigma, trimmed_samples >= 1, "
-      "0 < min_trimmed_inlier_fraction <= 1, max_trimmed_rms_sigma > 0 and "
-      "0 <= trimmed_end_zone_fraction < 0.5, got ",
+      "0 < min_trimmed_inlier_fraction <= 1, max_trimmed_rms_sigma > 0, "
+      "0 <= trimmed_end_zone_fraction < 0.5 and trimmed_end_min_strays >= 1, got ",
       params.trim_sigma, " (huber ", params.huber_sigma, "), ", params.trimmed_samples, ", ",
       params.min_trimmed_inlier_fraction, ", ", params.max_trimmed_rms_sigma, ", ",
-      params.trimmed_end_zone_fraction);
+      params.trimmed_end_zone_fraction, ", ", params.trimmed_end_min_strays);
   const std::size_t n = points.size();
   const FitStart start = startFit(points, params);
   if (!start.reason.empty()) return reject(start.reason);

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <string>
 
@@ -202,6 +204,30 @@ TEST(FitCylinderTrimmed, StraysContinuingPastAnEndAreABendNotACrossing) {
                                 c.axis_point_F.y() + c.extent_max_m * c.axis_direction_F.y());
   EXPECT_GT(far_y, 0.8);
   EXPECT_GT(std::abs(c.radius_m - radius), 0.01);
+}
+
+// A few strays at an end are the pipe's own mixed pixels (a return half on the pipe's end,
+// half on what lies behind), not a bend: the testbed's pipe A at the paper's noise had 2 of
+// 174 points so, both at its ends. Below ExtractionParams::trimmed_end_min_strays the end test
+// leaves the fit alone; at 1 it would reject it.
+TEST(FitCylinderTrimmed, AFewMixedPixelsAtAnEndAreNoBend) {
+  const double radius = 0.08;
+  const double sigma = 0.015;
+  std::vector<Eigen::Vector3d> pts = pipePoints(radius, sigma, 3, 0.2);
+  std::vector<std::size_t> order(pts.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return pts[a].y() > pts[b].y(); });
+  for (int k = 0; k < 2; ++k) pts[order[k]] *= 1.0 + 0.15 / pts[order[k]].norm();  // 15 cm behind
+  ExtractionParams params;
+  const CylinderFitResult fit = fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), sigma, params);
+  ASSERT_TRUE(fit.ok) << fit.reason;
+  EXPECT_NEAR(fit.cylinder.radius_m, radius, 0.01);
+  EXPECT_EQ(fit.inlier[order[0]] + fit.inlier[order[1]], 0) << "the two strays are left out";
+  params.trimmed_end_min_strays = 1;
+  const CylinderFitResult strict = fitCylinderTrimmed(pts, Eigen::Vector3d::Zero(), sigma, params);
+  EXPECT_FALSE(strict.ok);
+  EXPECT_NE(strict.reason.find("continue past an end"), std::string::npos) << strict.reason;
 }
 
 TEST(FitCylinderTrimmed, BadParamsThrowWithTheValue) {

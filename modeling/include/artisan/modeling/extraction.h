@@ -169,6 +169,13 @@ struct ExtractionParams {
   /// 0.1 (tests/e2e/elbow.yaml: all 10 strays of the horizontal pipe's region at its bend end;
   /// the testbed's pipe B: its post strip within its length).
   double trimmed_end_zone_fraction = 0.1;
+  /// ... when they are at least this many: fewer are the pipe's own mixed pixels at its end
+  /// (the testbed's pipe A at the paper's noise: 2 strays of 174 points, both at its ends,
+  /// had rejected it on seeds 14, 16 and 18; found now on 14, on 16 and 18 it then falls short
+  /// of min_cylinder_gain, 26.6), not the surface it turns into (the elbow's bend
+  /// in tests/e2e/elbow.yaml: 10). Range >= 1. Default 5 (45 scans: measurable cylinders found
+  /// 142 -> 145 of 219, false cylinders 14 -> 14).
+  std::size_t trimmed_end_min_strays = 5;
   /// Its gate: points farther than this many sigmas of their noise from the trimmed fit's model
   /// are left out of it. > huber_sigma. Default 4: a Gaussian residual passes it but for 6e-5.
   double trim_sigma = 4.0;
