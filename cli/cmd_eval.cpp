@@ -5,6 +5,7 @@
 
 #include "artisan/common/error.h"
 #include "artisan/common/pgm.h"
+#include "artisan/scenes/geometry.h"
 #include "artisan/scenes/scene_file.h"
 #include "artisan/twin/evaluation.h"
 #include "artisan/twin/world_model.h"
@@ -18,8 +19,9 @@ using nlohmann::json;
 struct EvalOptions {
   std::string world;
   std::string truth;
-  std::string labels;        ///< the scan's ground-truth label image (artisan scan: *-label.pgm)
-  std::string segmentation;  ///< the model's region image (artisan model --segmentation)
+  std::string labels;          ///< the scan's ground-truth label image (artisan scan: *-label.pgm)
+  std::string segmentation;    ///< the model's region image (artisan model --segmentation)
+  std::string surface_labels;  ///< the scan's surface labels (artisan scan: *-surface.pgm)
   double hoover_tolerance = 0.8;
   int min_region_pixels = 50;
   bool json_output = false;
@@ -272,23 +274,46 @@ void runEval(const EvalOptions& o) {
     twin::HooverParams params;
     params.tolerance = o.hoover_tolerance;
     params.min_truth_region_pixels = o.min_region_pixels;
-    const twin::HooverResult h = twin::hooverMetrics(truth_labels, machine, params);
-    out["hoover"] = {{"tolerance", params.tolerance},
-                     {"truth_regions", h.truth_regions},
-                     {"machine_regions", h.machine_regions},
-                     {"correct", h.correct},
-                     {"over_segmented", h.over_segmented},
-                     {"under_segmented", h.under_segmented},
-                     {"missed", h.missed},
-                     {"noise", h.noise},
-                     {"correct_rate", h.correctRate()}};
-    if (!o.json_output) {
-      std::printf(
-          "segmentation (Hoover, T=%.2f): %d truth regions, %d machine regions: %d correct "
-          "(%.0f%%), %d over, %d under, %d missed, %d noise\n",
-          params.tolerance, h.truth_regions, h.machine_regions, h.correct, 100 * h.correctRate(),
-          h.over_segmented, h.under_segmented, h.missed, h.noise);
+    const auto score = [&](const std::vector<int>& truth, const char* key, const char* what) {
+      const twin::HooverResult h = twin::hooverMetrics(truth, machine, params);
+      out[key] = {{"tolerance", params.tolerance},
+                  {"truth_regions", h.truth_regions},
+                  {"machine_regions", h.machine_regions},
+                  {"correct", h.correct},
+                  {"over_segmented", h.over_segmented},
+                  {"under_segmented", h.under_segmented},
+                  {"missed", h.missed},
+                  {"noise", h.noise},
+                  {"correct_rate", h.correctRate()}};
+      if (!o.json_output) {
+        std::printf(
+            "segmentation against %s (Hoover, T=%.2f): %d truth regions, %d machine regions: "
+            "%d correct (%.0f%%), %d over, %d under, %d missed, %d noise\n",
+            what, params.tolerance, h.truth_regions, h.machine_regions, h.correct,
+            100 * h.correctRate(), h.over_segmented, h.under_segmented, h.missed, h.noise);
+      }
+    };
+    score(truth_labels, "hoover", "objects");
+    if (!o.surface_labels.empty()) {
+      int surface_width = 0, surface_height = 0;
+      const std::vector<int> surfaces =
+          readLabels(o.surface_labels, &surface_width, &surface_height);
+      ARTISAN_THROW_UNLESS(surface_width == width && surface_height == height, o.surface_labels,
+                           ": ", surface_width, "x", surface_height, " does not match the labels' ",
+                           width, "x", height);
+      // Each surface belongs to the object the label image names there.
+      for (std::size_t i = 0; i < surfaces.size(); ++i) {
+        const int object = surfaces[i] < 0 ? -1 : surfaces[i] / scenes::kMaxSurfacesPerShape;
+        ARTISAN_THROW_UNLESS(object == truth_labels[i] || (surfaces[i] == 65534 && object >= 0),
+                             o.surface_labels, ": pixel ", i, " has surface ", surfaces[i],
+                             " of object ", object, " where ", o.labels, " has object ",
+                             truth_labels[i]);
+      }
+      score(surfaces, "hoover_surfaces", "surfaces");
     }
+  } else {
+    ARTISAN_THROW_UNLESS(o.surface_labels.empty(),
+                         "--surface-labels needs --segmentation (the model's regions to score)");
   }
   if (o.json_output) std::printf("%s\n", out.dump(2).c_str());
 }
@@ -306,6 +331,11 @@ void addEvalCommand(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--segmentation", o->segmentation,
                   "The model's region image (artisan model --segmentation): adds Hoover metrics")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--surface-labels", o->surface_labels,
+                  "The scan's surface labels (*-surface.pgm from artisan scan): also scores the "
+                  "segmentation against surfaces (each face of a box, a cylinder's side and "
+                  "caps), as Hoover et al. label their ground truth")
       ->check(CLI::ExistingFile);
   cmd->add_option("--hoover-tolerance", o->hoover_tolerance, "Hoover tolerance T, (0.5, 1]")
       ->capture_default_str();

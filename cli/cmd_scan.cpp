@@ -128,6 +128,7 @@ void runScan(const ScanOptions& o) {
                            {"reflectance_png", files.reflectance_png.string()},
                            {"label_png", files.label_png.string()},
                            {"label_pgm", files.label_pgm.string()},
+                           {"surface_pgm", files.surface_pgm.string()},
                            {"valid_points", valid},
                            {"mixed_pixels", mixed},
                            {"dropouts", dropouts}});

@@ -562,6 +562,35 @@ double signedDistance(const Shape& shape, const Eigen::Vector3d& p_O) {
   return std::visit(DistanceVisitor{p_O}, shape);
 }
 
+int surfaceIndex(const Shape& shape, const Eigen::Vector3d& p_O) {
+  // A cap is where the point lies on the plane z = +-length/2 (within rounding of the hit).
+  const auto capOf = [&](double length_m) {
+    const double half = 0.5 * length_m;
+    const double tol = 1e-7 * (1.0 + half);
+    if (std::abs(p_O.z() - half) <= tol) return 1;
+    if (std::abs(p_O.z() + half) <= tol) return 2;
+    return 0;
+  };
+  if (const auto* box = std::get_if<Box>(&shape)) {
+    // The face: the axis along which the point is nearest its face plane, relative to size.
+    int axis = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      const double gap = std::abs(box->half_size_m[a] - std::abs(p_O[a]));
+      if (gap < best) {
+        best = gap;
+        axis = a;
+      }
+    }
+    return 2 * axis + (p_O[axis] < 0.0 ? 1 : 0);
+  }
+  if (const auto* cylinder = std::get_if<Cylinder>(&shape)) {
+    return cylinder->capped ? capOf(cylinder->length_m) : 0;
+  }
+  if (const auto* cone = std::get_if<Cone>(&shape)) return capOf(cone->length_m);
+  return 0;
+}
+
 Eigen::AlignedBox3d localBounds(const Shape& shape) { return std::visit(BoundsVisitor{}, shape); }
 
 Eigen::AlignedBox3d worldBounds(const Object& object) {

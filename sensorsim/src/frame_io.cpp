@@ -85,6 +85,15 @@ FrameFiles saveFrame(const std::filesystem::path& dir, const std::string& stem,
   writePngGray8(files.reflectance_png, scan.width, scan.height, reflectance);
   writePngRgb8(files.label_png, scan.width, scan.height, label_rgb);
   writePgm16(files.label_pgm, scan.width, scan.height, label_index);
+  if (frame.surface_label.size() == n) {
+    files.surface_pgm = dir / (stem + "-surface.pgm");
+    std::vector<std::uint16_t> surface_index(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      surface_index[i] =
+          static_cast<std::uint16_t>(std::clamp(frame.surface_label[i] + 1, 0, 65535));
+    }
+    writePgm16(files.surface_pgm, scan.width, scan.height, surface_index);
+  }
   return files;
 }
 

@@ -286,6 +286,7 @@ struct BeamSample {
   bool too_near = false;  ///< the first hit is nearer than min_range
   double range_m = 0.0;
   int object = -1;
+  int surface = 0;  ///< scenes::surfaceIndex of the hit on its object
   double cos_incidence = 0.0;
   double signal = 0.0;  ///< albedo * cos(incidence) * (reference_range / range)^2
   [[nodiscard]] bool returns() const { return hit && !too_near; }
@@ -481,6 +482,8 @@ struct Scanner::Impl {
     sample.hit = true;
     sample.range_m = hit->t;
     sample.object = hit->object_index;
+    const scenes::Object& object = scene.objects[hit->object_index];
+    sample.surface = scenes::surfaceIndex(object.shape, object.X_WO.inverse() * hit->p_W);
     sample.too_near = hit->t < params.min_range_m;
     sample.cos_incidence = std::min(1.0, std::abs(hit->normal_W.dot(direction_W)));
     const double albedo = scene.objects[hit->object_index].material.albedo;
@@ -536,6 +539,7 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
   frame.scan.X_FS = X_WS;
   frame.scan.source = "sensorsim:" + impl.scene.name + " frame " + std::to_string(frame_index);
   frame.label.assign(n, -1);
+  frame.surface_label.assign(n, -1);
   frame.range_m.assign(n, nan);
   frame.flags.assign(n, 0);
   frame.frame_index = frame_index;
@@ -603,6 +607,7 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
           double signal = c.signal;
           double cos_incidence = c.cos_incidence;
           int label = c.hit ? c.object : -1;
+          int surface = c.surface;
           bool returns = c.returns();
           bool mixed = false;
           if (sub_beams) {
@@ -659,6 +664,7 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
               for (int k = 0; k < 7; ++k) {
                 if (samples[k].returns() && samples[k].object == label) {
                   cos_incidence = samples[k].cos_incidence;
+                  surface = samples[k].surface;
                   break;
                 }
               }
@@ -671,6 +677,7 @@ SimulatedFrame Scanner::scanFrame(const Eigen::Isometry3d& X_WS, std::uint64_t s
             }
           }
           frame.label[i] = label;
+          frame.surface_label[i] = label < 0 ? -1 : label * scenes::kMaxSurfacesPerShape + surface;
           std::uint8_t flags = 0;
           if (c.too_near && !returns) flags |= kPixelTooNear;
           if (mixed) flags |= kPixelMixed;

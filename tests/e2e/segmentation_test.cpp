@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <fstream>
+#include <string>
 
 #include "cli_chain.h"
 
@@ -32,6 +34,47 @@ TEST(Segmentation, TestbedHooverCorrectDetections) {
     EXPECT_EQ(h.at("truth_regions").get<int>(), 9);
     EXPECT_GE(h.at("correct").get<int>(), 5) << "seed " << seed;
   }
+}
+
+// Hoover et al.'s ground truth is surfaces: `artisan scan` also writes frame-NNN-surface.pgm
+// (each face of a box, a cylinder's side and caps), and `artisan eval --surface-labels` scores
+// the segmentation against it as well. On the testbed the posts' and region F's side faces are
+// under 50 pixels, so the scored regions are the same 9 (measured on seed 7: 6 correct against
+// either). Bad surface labels are one-line errors.
+TEST(Segmentation, TestbedHooverAgainstSurfaces) {
+  artisan::e2e::ChainRun chain;
+  artisan::e2e::scanModelEvalScene(
+      "testbed", "hoover_surfaces", "--frames 16 --seed 7", "--segmentation {dir}/seg.pgm",
+      "--segmentation {dir}/seg.pgm --surface-labels {dir}/frame-000-surface.pgm", chain);
+  ASSERT_FALSE(chain.eval.is_null());
+  const auto& objects = chain.eval.at("hoover");
+  const auto& surfaces = chain.eval.at("hoover_surfaces");
+  std::printf("seed 7: objects %d of %d correct, surfaces %d of %d\n",
+              objects.at("correct").get<int>(), objects.at("truth_regions").get<int>(),
+              surfaces.at("correct").get<int>(), surfaces.at("truth_regions").get<int>());
+  EXPECT_EQ(surfaces.at("truth_regions").get<int>(), 9);
+  EXPECT_GE(surfaces.at("correct").get<int>(), 5);
+
+  const std::string d = chain.dir.string();
+  const std::string eval = "eval " + d + "/world.json --truth testbed --labels " + d +
+                           "/frame-000-label.pgm --segmentation " + d + "/seg.pgm";
+  const auto message = [&](const std::string& args) {
+    const std::string err = d + "/err.txt";
+    EXPECT_EQ(artisan::e2e::runCli(eval + " " + args + " > /dev/null 2> " + err), 1) << args;
+    std::ifstream in(err);
+    std::string line;
+    std::getline(in, line);
+    return line;
+  };
+  // The object label image given as surfaces: its values are objects, not surfaces of them.
+  const std::string swapped = message("--surface-labels " + d + "/frame-000-label.pgm");
+  EXPECT_NE(swapped.find("frame-000-label.pgm: pixel"), std::string::npos) << swapped;
+  {
+    std::ofstream small(d + "/small.pgm", std::ios::binary);
+    small << "P5\n2 2\n65535\n" << std::string(8, '\0');
+  }
+  const std::string size = message("--surface-labels " + d + "/small.pgm");
+  EXPECT_NE(size.find("2x2 does not match"), std::string::npos) << size;
 }
 
 }  // namespace

@@ -260,6 +260,43 @@ struct DistanceCase {
   double distance_m;
 };
 
+// Surfaces for ground-truth surface labels: a box's six faces, a capped cylinder's side and
+// two caps (an open tube and a sphere are one surface), each found from a point on it.
+TEST(SurfaceIndex, BoxFacesAndCylinderCaps) {
+  const Shape box = Box{Eigen::Vector3d(1.0, 0.5, 0.25)};
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(1.0, 0.1, -0.2)), 0);
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(-1.0, 0.4, 0.2)), 1);
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(0.9, 0.5, 0.0)), 2);
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(-0.9, -0.5, 0.1)), 3);
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(0.0, 0.45, 0.25)), 4);
+  EXPECT_EQ(surfaceIndex(box, Eigen::Vector3d(0.3, 0.0, -0.25)), 5);
+  const Shape cylinder = Cylinder{0.1, 2.0, true};
+  EXPECT_EQ(surfaceIndex(cylinder, Eigen::Vector3d(0.1, 0.0, 0.999)), 0);
+  EXPECT_EQ(surfaceIndex(cylinder, Eigen::Vector3d(0.05, 0.02, 1.0)), 1);
+  EXPECT_EQ(surfaceIndex(cylinder, Eigen::Vector3d(0.0, -0.09, -1.0)), 2);
+  EXPECT_EQ(surfaceIndex(Cylinder{0.1, 2.0, false}, Eigen::Vector3d(0.0, -0.1, -1.0)), 0);
+  EXPECT_EQ(surfaceIndex(Cone{0.2, 0.1, 0.5}, Eigen::Vector3d(0.0, 0.05, 0.25)), 1);
+  EXPECT_EQ(surfaceIndex(Sphere{0.3}, Eigen::Vector3d(0.0, 0.0, 0.3)), 0);
+  // Every hit of random rays on a box lies on the face its index names.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int hits = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Eigen::Vector3d origin(3 * u(rng), 3 * u(rng), 3 * u(rng));
+    const Ray ray{
+        origin, (Eigen::Vector3d(0.5 * u(rng), 0.3 * u(rng), 0.1 * u(rng)) - origin).normalized()};
+    const auto hit = intersectShape(box, ray, 0.0, 100.0);
+    if (!hit) continue;
+    ++hits;
+    const Eigen::Vector3d p = ray.origin + hit->t * ray.direction;
+    const int face = surfaceIndex(box, p);
+    const Eigen::Vector3d half(1.0, 0.5, 0.25);
+    EXPECT_NEAR(std::abs(p[face / 2]), half[face / 2], 1e-9) << "ray " << k;
+    EXPECT_EQ(p[face / 2] < 0, face % 2 == 1) << "ray " << k;
+  }
+  EXPECT_GT(hits, 400);
+}
+
 TEST(SignedDistance, ClosedFormCases) {
   const double c45 = std::cos(kPi / 4.0), s45 = std::sin(kPi / 4.0);
   const double slant = std::sqrt(1.0625);  // |(1, 0.25)|: the frustum's side normal

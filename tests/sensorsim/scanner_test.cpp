@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <numeric>
 
 #include "../test_files.h"
@@ -537,10 +538,53 @@ TEST(Scanner, SaveFrameWritesPcdAndPictures) {
   for (std::size_t i = 0; i < frame.label.size(); ++i) {
     ASSERT_EQ(labels.values[i], frame.label[i] + 1);
   }
+  const Pgm16 surfaces = readPgm(files.surface_pgm);
+  for (std::size_t i = 0; i < frame.surface_label.size(); ++i) {
+    ASSERT_EQ(surfaces.values[i], frame.surface_label[i] + 1);
+  }
   EXPECT_TRUE(std::filesystem::exists(files.range_png));
   EXPECT_TRUE(std::filesystem::exists(files.reflectance_png));
   EXPECT_TRUE(std::filesystem::exists(files.label_png));
   std::filesystem::remove_all(dir);
+}
+
+// Surface labels: a box seen at an angle shows faces that are regions of their own (Hoover's
+// ground truth is surfaces), each pixel on the face its point lies on; the object label stays
+// the box.
+TEST(Scanner, SurfaceLabelsSplitABoxIntoItsFaces) {
+  Scene scene;
+  Object box;
+  box.name = "box";
+  box.shape = scenes::Box{Eigen::Vector3d(0.5, 0.5, 0.5)};
+  // Turned 40 deg about z, 5 m ahead and below: the scanner sees its -x and +y faces (normals
+  // (-0.76, -0.64, 0) and (-0.64, 0.76, 0) in the world), and its top from above.
+  box.X_WO =
+      Eigen::Translation3d(5.0, 0.0, -1.5) * Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ());
+  scene.objects.push_back(box);
+  const ScannerParams params = ScannerParams().ideal();
+  const SimulatedFrame frame = Scanner(scene, params).scanFrame(Eigen::Isometry3d::Identity(), 1);
+  std::map<int, int> faces;
+  for (std::size_t i = 0; i < frame.label.size(); ++i) {
+    if (frame.label[i] < 0) {
+      EXPECT_EQ(frame.surface_label[i], -1);
+      continue;
+    }
+    ASSERT_EQ(frame.label[i], 0);
+    const int face = frame.surface_label[i];
+    ASSERT_GE(face, 0);
+    ASSERT_LT(face, scenes::kMaxSurfacesPerShape);
+    ++faces[face];
+    // The face is the one the pixel's point lies on, in the box's frame.
+    const Eigen::Vector3d p_O = box.X_WO.inverse() * frame.scan.p_FP[i].cast<double>();
+    const int axis = face / 2;
+    EXPECT_NEAR(std::abs(p_O[axis]), 0.5, 1e-3) << "pixel " << i << " face " << face;
+    EXPECT_EQ(p_O[axis] < 0, face % 2 == 1) << "pixel " << i;
+  }
+  for (const auto& [face, count] : faces) std::printf("face %d: %d pixels\n", face, count);
+  ASSERT_EQ(faces.size(), 3u) << "the -x, +y and +z faces";
+  EXPECT_GT(faces[1], 100);  // -x
+  EXPECT_GT(faces[2], 100);  // +y
+  EXPECT_GT(faces[4], 100);  // +z
 }
 
 TEST(Scanner, InvalidParamsAreRejected) {

@@ -35,6 +35,16 @@ std::optional<ShapeHit> intersectShape(const Shape& shape, const Ray& ray_O, dou
 /// torus segment is negative inside its tube. Exact: |value| is the true distance.
 double signedDistance(const Shape& shape, const Eigen::Vector3d& p_O);
 
+/// Which surface of `shape` the surface point p_O lies on, for ground-truth surface labels
+/// (Hoover et al. 1996 score segmentations against surfaces, not objects: a box seen at an
+/// angle shows two or three faces, each a region of its own):
+/// - box: 2 a + (p_O[a] < 0) for the axis a of the face (0 +x, 1 -x, 2 +y, 3 -y, 4 +z, 5 -z);
+/// - capped cylinder and cone: 0 the side, 1 the cap at +z_O, 2 the cap at -z_O;
+/// - sphere, plane patch, open cylinder, torus segment, triangle mesh: 0 (one surface).
+/// At most kMaxSurfacesPerShape - 1.
+int surfaceIndex(const Shape& shape, const Eigen::Vector3d& p_O);
+inline constexpr int kMaxSurfacesPerShape = 8;
+
 /// Axis-aligned bounds of the shape in O.
 Eigen::AlignedBox3d localBounds(const Shape& shape);
 /// Axis-aligned bounds of an object in W.

@@ -148,6 +148,10 @@ struct SimulatedFrame {
   /// return energy (the centre ray's object except at mixed pixels); -1 = nothing hit. Set for
   /// dropouts too (they hit something).
   std::vector<int> label;
+  /// The surface of that object per pixel (the first sub-beam on it at a mixed pixel):
+  /// label * scenes::kMaxSurfacesPerShape + scenes::surfaceIndex; -1 = nothing hit. The
+  /// ground truth of Hoover's segmentation scores, which count surfaces, not objects.
+  std::vector<int> surface_label;
   /// Measured range per pixel along d_S, metres, double precision; NaN without a return.
   std::vector<double> range_m;
   std::vector<std::uint8_t> flags;  ///< PixelFlag bits per pixel
@@ -193,6 +197,9 @@ struct FrameFiles {
   std::filesystem::path reflectance_png;  ///< stem-reflectance.png: gray, sqrt-scaled
   std::filesystem::path label_png;        ///< stem-label.png: a colour per object, black = none
   std::filesystem::path label_pgm;        ///< stem-label.pgm: 16-bit, object index + 1, 0 = none
+  /// stem-surface.pgm: 16-bit, SimulatedFrame::surface_label + 1, 0 = none (objects past
+  /// 8190 share the last value)
+  std::filesystem::path surface_pgm;
 };
 
 /// Writes the frame's PCD and pictures into `dir` (which must exist), each atomically.
