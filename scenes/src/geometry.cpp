@@ -572,7 +572,7 @@ int surfaceIndex(const Shape& shape, const Eigen::Vector3d& p_O) {
     return 0;
   };
   if (const auto* box = std::get_if<Box>(&shape)) {
-    // The face: the axis along which the point is nearest its face plane, relative to size.
+    // The face: the axis along which the point lies nearest its face plane.
     int axis = 0;
     double best = std::numeric_limits<double>::infinity();
     for (int a = 0; a < 3; ++a) {
