@@ -1248,11 +1248,12 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
     // The points the comparisons are made on (all of the region's but for a trimmed fit's
     // strays) and their count.
     std::size_t n_cmp = pts.size();
-    const auto gainOver = [&](double rms_m) {
+    // The gain of a model of RMS rms_m over the plane of RMS plane_rms_m on n points.
+    const auto gainOn = [&](std::size_t n, double plane_rms_m, double rms_m) {
       const double ref2 = std::max(rms_m * rms_m, cmp_sigma_m * cmp_sigma_m);
-      return static_cast<double>(n_cmp) * (plane_rms_cmp * plane_rms_cmp - ref2) /
-             std::max(ref2, 1e-18);
+      return static_cast<double>(n) * (plane_rms_m * plane_rms_m - ref2) / std::max(ref2, 1e-18);
     };
+    const auto gainOver = [&](double rms_m) { return gainOn(n_cmp, plane_rms_cmp, rms_m); };
     // The points the cylinder is fitted on.
     const std::vector<Eigen::Vector3d>* fit_set = use_raw ? &raw_points[k] : &pts;
     const double fit_sigma_m = use_raw ? region_raw_sigma_m : region_sigma_m;
@@ -1274,11 +1275,12 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
       }
       return in;
     };
-    const auto adoptTrimmed = [&](CylinderFitResult trimmed, std::vector<Eigen::Vector3d> in) {
+    const auto adoptTrimmed = [&](CylinderFitResult trimmed, std::vector<Eigen::Vector3d> in,
+                                  double in_plane_rms_m) {
       inlier_pts = std::move(in);
       fit_set = &inlier_pts;
       n_cmp = inlier_pts.size();
-      plane_rms_cmp = rivalPlaneRms(inlier_pts);
+      plane_rms_cmp = in_plane_rms_m;
       cyl = std::move(trimmed);
     };
     if (!cyl.ok && params.trimmed_refit && isOwnFitRejection(cyl.reason)) {
@@ -1286,7 +1288,8 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
           fitCylinderTrimmed(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
       if (trimmed.ok) {
         std::vector<Eigen::Vector3d> in = inliersOf(trimmed);
-        adoptTrimmed(std::move(trimmed), std::move(in));
+        const double in_plane_rms_m = rivalPlaneRms(in);
+        adoptTrimmed(std::move(trimmed), std::move(in), in_plane_rms_m);
       } else {
         cyl.reason += "; without stray points: " + trimmed.reason;
       }
@@ -1304,20 +1307,15 @@ Extraction extractPrimitives(const GridMesh& mesh, const QuadricSegmentation& qu
           fitCylinderTrimmed(*fit_set, mesh.p_FS, fit_sigma_m, params, regionNormals(k));
       if (trimmed.ok) {
         std::vector<Eigen::Vector3d> in = inliersOf(trimmed);
-        const std::size_t n_all = n_cmp;
-        const double plane_all = plane_rms_cmp;
-        n_cmp = in.size();
-        plane_rms_cmp = rivalPlaneRms(in);
-        const double trimmed_gain = gainOver(trimmed.rms_m);
+        const double in_plane_rms_m = rivalPlaneRms(in);
+        const double trimmed_gain = gainOn(in.size(), in_plane_rms_m, trimmed.rms_m);
         if (trimmed_gain >= params.min_cylinder_gain &&
             in.size() >= 2 * params.min_cylinder_points) {
-          adoptTrimmed(std::move(trimmed), std::move(in));
+          adoptTrimmed(std::move(trimmed), std::move(in), in_plane_rms_m);
           gain = trimmed_gain;
         } else {
           trimmed_note = "; without stray points: gain " + format(trimmed_gain) + " on " +
                          std::to_string(in.size()) + " points";
-          n_cmp = n_all;
-          plane_rms_cmp = plane_all;
         }
       } else {
         trimmed_note = "; without stray points: " + trimmed.reason;

@@ -482,8 +482,8 @@ struct Scanner::Impl {
     sample.hit = true;
     sample.range_m = hit->t;
     sample.object = hit->object_index;
-    const scenes::Object& object = scene.objects[hit->object_index];
-    sample.surface = scenes::surfaceIndex(object.shape, object.X_WO.inverse() * hit->p_W);
+    const ObjectData& data = objects[static_cast<std::size_t>(hit->object_index)];
+    sample.surface = scenes::surfaceIndex(data.object->shape, data.X_OW * hit->p_W);
     sample.too_near = hit->t < params.min_range_m;
     sample.cos_incidence = std::min(1.0, std::abs(hit->normal_W.dot(direction_W)));
     const double albedo = scene.objects[hit->object_index].material.albedo;
