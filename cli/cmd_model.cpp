@@ -248,6 +248,15 @@ void runModel(const ModelOptions& o) {
                                {"reason", r.reason},
                                {"points", r.point_count}});
     }
+    for (const auto& d : result.bent_cylinders) {
+      j["bent_cylinders"].push_back({{"cylinder", d.cylinder_id},
+                                     {"torus", d.torus_id},
+                                     {"replaced", d.replaced},
+                                     {"reason", d.reason},
+                                     {"halves_angle_rad", d.halves_angle_rad},
+                                     {"halves_sigma_rad", d.halves_sigma_rad},
+                                     {"gain", d.gain}});
+    }
     for (const auto& d : result.torus_decisions) {
       j["torus_decisions"].push_back({{"a", d.a},
                                       {"b", d.b},
@@ -332,6 +341,13 @@ void runModel(const ModelOptions& o) {
         "%zu pixels of %zu neighbouring regions lie on planes and joined them (%zu "
         "fragments' primitives removed)\n",
         pixels, result.fragment_absorptions.size(), removed);
+  }
+  for (const auto& d : result.bent_cylinders) {
+    if (!d.replaced) continue;
+    std::printf(
+        "%s: a bend, not a pipe (its halves' axes %.0f deg apart); replaced by %s (gain %.0f)\n",
+        d.cylinder_id.c_str(), d.halves_angle_rad * 180.0 / 3.14159265358979323846,
+        d.torus_id.c_str(), d.gain);
   }
   for (const auto& m : result.coplanar_plane_merges) {
     std::string pieces;

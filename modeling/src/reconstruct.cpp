@@ -460,6 +460,8 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
     out.timings.push_back(clock.lap("support refinement"));
   }
   if (params.torus.enabled) {
+    out.bent_cylinders =
+        replaceBentCylinders(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
     out.torus_decisions =
         findTorusSegments(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
     for (const TorusDecision& d : out.torus_decisions) out.torus_segments += d.ok ? 1 : 0;

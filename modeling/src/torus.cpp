@@ -1146,4 +1146,176 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
   return decisions;
 }
 
+std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& primitives,
+                                                       const RangeImage& image, double sigma_m,
+                                                       const std::vector<int>& labels,
+                                                       const TorusParams& params) {
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "replaceBentCylinders: sigma_m must be > 0, got ", sigma_m);
+  ARTISAN_THROW_UNLESS(labels.size() == image.size(), "replaceBentCylinders: ", labels.size(),
+                       " labels for an image of ", image.size(), " pixels");
+  validate(params);
+  std::vector<BentCylinderDecision> decisions;
+  if (!params.enabled || !params.replace_bent_cylinders) return decisions;
+  int next_id = 1;
+  for (const Primitive& p : primitives) {
+    if (p.id.rfind("tor-", 0) == 0) next_id = std::max(next_id, std::stoi(p.id.substr(4)) + 1);
+  }
+  std::map<int, std::size_t> cylinder_of_region;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    const auto* c = std::get_if<CylinderPrimitive>(&primitives[j].shape);
+    if (c != nullptr && primitives[j].region >= 0 && c->radius_m <= params.max_minor_radius_m)
+      cylinder_of_region[primitives[j].region] = j;
+  }
+  std::map<std::size_t, std::vector<std::size_t>> pixels_of;  // primitive index -> pixels
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    const auto it = cylinder_of_region.find(labels[i]);
+    if (it == cylinder_of_region.end() || !std::isfinite(image.range_m[i]) ||
+        !image.ray_F[i].allFinite())
+      continue;
+    pixels_of[it->second].push_back(i);
+  }
+  for (const auto& [j, pixels] : pixels_of) {
+    Primitive& prim = primitives[j];
+    const auto& cyl = std::get<CylinderPrimitive>(prim.shape);
+    BentCylinderDecision decision;
+    decision.cylinder_id = prim.id;
+    const std::size_t n = pixels.size();
+    if (n < params.min_points) continue;
+    std::vector<Eigen::Vector3d> points;
+    std::vector<double> sigmas;
+    points.reserve(n);
+    for (const std::size_t i : pixels) {
+      points.push_back(image.p_FS +
+                       static_cast<double>(image.range_m[i]) * image.ray_F[i].cast<double>());
+      const bool own =
+          !image.sigma_px.empty() && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0;
+      sigmas.push_back(own ? image.sigma_px[i] : sigma_m);
+    }
+    const double fit_sigma = median(sigmas);
+    // The halves along the cylinder's axis.
+    const Eigen::Vector3d axis = cyl.axis_direction_F.normalized();
+    std::vector<std::pair<double, std::size_t>> along(n);
+    for (std::size_t k = 0; k < n; ++k) along[k] = {(points[k] - cyl.axis_point_F).dot(axis), k};
+    std::sort(along.begin(), along.end());
+    std::array<std::vector<Eigen::Vector3d>, 2> half;
+    for (std::size_t k = 0; k < n; ++k) half[k < n / 2 ? 0 : 1].push_back(points[along[k].second]);
+    std::array<CylinderFitResult, 2> fits;
+    bool halves_ok = true;
+    for (int h = 0; h < 2; ++h) {
+      ExtractionParams relaxed = withCylinderAcceptanceOff(ExtractionParams{}, half[h].size());
+      relaxed.sphere.enabled = false;
+      relaxed.cone.enabled = false;
+      fits[h] = fitCylinder(half[h], image.p_FS, fit_sigma, relaxed);
+      halves_ok = halves_ok && fits[h].ok;
+    }
+    if (!halves_ok) {
+      decision.reason = "a half's cylinder fit failed";
+      decisions.push_back(decision);
+      continue;
+    }
+    // A bend's halves are one tube: the same radius (else a reducer, or two objects in one
+    // region: a pump's motor and casing).
+    const double r0 = fits[0].cylinder.radius_m, r1 = fits[1].cylinder.radius_m;
+    if (!(std::max(r0, r1) <= params.max_radius_ratio * std::min(r0, r1))) {
+      decision.reason = "the halves' radii " + format(r0) + " and " + format(r1) + " m differ";
+      decisions.push_back(decision);
+      continue;
+    }
+    // Each half's axis, oriented along the cylinder's, and its midpoint over the half's points.
+    std::array<Eigen::Vector3d, 2> d, m;
+    for (int h = 0; h < 2; ++h) {
+      const CylinderPrimitive& c = fits[h].cylinder;
+      d[h] = c.axis_direction_F.normalized();
+      if (d[h].dot(axis) < 0) d[h] = -d[h];
+      double t_sum = 0.0;
+      for (const Eigen::Vector3d& q : half[h]) t_sum += (q - c.axis_point_F).dot(d[h]);
+      m[h] = c.axis_point_F + (t_sum / static_cast<double>(half[h].size())) * d[h];
+    }
+    decision.halves_angle_rad = std::acos(std::clamp(d[0].dot(d[1]), -1.0, 1.0));
+    decision.halves_sigma_rad = std::hypot(fits[0].sigma_axis_rad, fits[1].sigma_axis_rad);
+    const Eigen::Vector3d z = d[0].cross(d[1]);
+    if (z.norm() < 1e-3) {
+      decision.reason = "the halves' axes are parallel";
+      decisions.push_back(decision);
+      continue;
+    }
+    // The circle through m0 and m1, tangent to d0 at m0 (its centre on m0's in-plane normal,
+    // equidistant from both).
+    const Eigen::Vector3d zn = z.normalized();
+    Eigen::Vector3d n0 = zn.cross(d[0]);
+    const Eigen::Vector3d chord = m[1] - m[0];
+    if (n0.dot(chord) < 0) n0 = -n0;
+    const double denom = 2.0 * n0.dot(chord);
+    if (!(denom > 1e-9)) {
+      decision.reason = "no circle through the halves";
+      decisions.push_back(decision);
+      continue;
+    }
+    const double major = chord.squaredNorm() / denom;
+    const double minor = 0.5 * (fits[0].cylinder.radius_m + fits[1].cylinder.radius_m);
+    TorusSegmentPrimitive seed;
+    const Eigen::Vector3d centre = m[0] + major * n0;
+    const Eigen::Vector3d x = (m[0] - centre).normalized();
+    seed.X_FT.linear().col(0) = x;
+    seed.X_FT.linear().col(2) = x.cross(d[0]).normalized();
+    seed.X_FT.linear().col(1) = seed.X_FT.linear().col(2).cross(x);
+    seed.X_FT.translation() = centre;
+    seed.major_radius_m = major;
+    seed.minor_radius_m = minor;
+    const Eigen::Vector3d m1_T = seed.X_FT.inverse() * m[1];
+    const double theta1 = std::atan2(m1_T.y(), m1_T.x());
+    if (!(major > 0) || !(minor > 0) || !(theta1 > 0)) {
+      decision.reason = "no bend through the halves";
+      decisions.push_back(decision);
+      continue;
+    }
+    // Each half's midpoint is about a quarter of the bend from its end: the window runs a half
+    // of theta1 beyond both.
+    setArc(seed, -0.5 * theta1 - params.sweep_margin_rad, 1.5 * theta1 + params.sweep_margin_rad);
+    const TorusFitResult fit = fitTorus(points, image.p_FS, fit_sigma, seed, params);
+    if (!fit.ok) {
+      decision.reason = "torus rejected: " + fit.reason;
+      decisions.push_back(decision);
+      continue;
+    }
+    const double tube_ratio =
+        std::max(fit.torus.minor_radius_m, minor) / std::min(fit.torus.minor_radius_m, minor);
+    if (!(tube_ratio <= params.max_continuation_ratio)) {
+      decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +
+                        " m is not the halves' " + format(minor) + " m";
+      decisions.push_back(decision);
+      continue;
+    }
+    double cyl_sq = 0.0;
+    for (const Eigen::Vector3d& q : points) {
+      const Eigen::Vector3d ray = q - image.p_FS;
+      const double rho = ray.norm();
+      const double res =
+          rho - alongRayHitRange(image.p_FS, ray / rho, cyl.axis_point_F, axis, cyl.radius_m);
+      cyl_sq += res * res;
+    }
+    const double ref2 = std::max(fit.rms_m * fit.rms_m, fit_sigma * fit_sigma);
+    decision.gain = static_cast<double>(n) * (cyl_sq / static_cast<double>(n) - ref2) / ref2;
+    if (!(decision.gain >= params.min_gain)) {
+      decision.reason = "the cylinder explains it as well: gain " + format(decision.gain) + " < " +
+                        format(params.min_gain);
+      decisions.push_back(decision);
+      continue;
+    }
+    prim.id = "tor-" + std::to_string(next_id++);
+    prim.shape = fit.torus;
+    prim.fit_rms_m = fit.rms_m;
+    prim.point_count = n;
+    prim.sigma_radius_m = fit.sigma_minor_radius_m;
+    prim.sigma_axis_rad = fit.sigma_axis_rad;
+    prim.sigma_position_m = fit.sigma_position_m;
+    decision.torus_id = prim.id;
+    decision.replaced = true;
+    decision.reason = "a bend";
+    decisions.push_back(decision);
+  }
+  return decisions;
+}
+
 }  // namespace artisan::modeling

@@ -13,6 +13,9 @@
 #include <vector>
 
 #include "artisan/common/error.h"
+#include "artisan/modeling/extraction.h"
+#include "artisan/modeling/range_image.h"
+#include "artisan/modeling/uncertainty.h"
 
 namespace artisan::modeling {
 namespace {
@@ -279,6 +282,166 @@ TEST(TorusFit, BadInputThrowsAndDegenerateInputIsARejection) {
   const TorusFitResult f1 = fitTorus(points, {0, 0, 1.5}, 0.005, t, TorusParams{});
   const TorusFitResult f2 = fitTorus(points, {0, 0, 1.5}, 0.005, t, TorusParams{});
   EXPECT_EQ(f1.torus.minor_radius_m, f2.torus.minor_radius_m);
+}
+
+// An organized image of one object from `origin` (pitch_rad pixels about the direction to
+// `target`), the range from `cast` (NaN = miss) plus noise; every hit is labelled region 0.
+template <typename Cast>
+RangeImage imageOf(const Eigen::Vector3d& origin, const Eigen::Vector3d& target, int size,
+                   double pitch_rad, double sigma_m, std::mt19937& rng, Cast cast,
+                   std::vector<int>& labels) {
+  std::normal_distribution<double> noise(0.0, sigma_m);
+  const Eigen::Vector3d look = (target - origin).normalized();
+  const Eigen::Vector3d e1 = look.unitOrthogonal(), e2 = look.cross(e1);
+  RangeImage img;
+  img.width = img.height = size;
+  img.p_FS = origin;
+  img.ray_F.resize(img.size());
+  img.range_m.assign(img.size(), NAN);
+  labels.assign(img.size(), -1);
+  for (int r = 0; r < size; ++r) {
+    for (int c = 0; c < size; ++c) {
+      const Eigen::Vector3d u =
+          (look + (c - size / 2) * pitch_rad * e1 + (r - size / 2) * pitch_rad * e2).normalized();
+      const std::size_t i = img.index(r, c);
+      img.ray_F[i] = u.cast<float>();
+      const double t = cast(u);
+      if (!std::isfinite(t)) continue;
+      img.range_m[i] = static_cast<float>(t + noise(rng));
+      labels[i] = 0;
+    }
+  }
+  return img;
+}
+
+// What extraction reports for the region: the best cylinder through all its pixels.
+std::vector<Primitive> cylinderOf(const RangeImage& img, const std::vector<int>& labels,
+                                  double sigma_m) {
+  std::vector<Eigen::Vector3d> points;
+  for (std::size_t i = 0; i < img.size(); ++i) {
+    if (labels[i] == 0) points.push_back(img.point_F(i));
+  }
+  const CylinderFitResult fit = fitCylinder(
+      points, img.p_FS, sigma_m, withCylinderAcceptanceOff(ExtractionParams{}, points.size()));
+  EXPECT_TRUE(fit.ok) << fit.reason;
+  Primitive p;
+  p.id = "cyl-1";
+  p.shape = fit.cylinder;
+  p.region = 0;
+  p.point_count = points.size();
+  p.fit_rms_m = fit.rms_m;
+  return {p};
+}
+
+// A region that is all bend (segmentation split the straight pipes off, or they are hidden)
+// passes a cylinder's tests with a wrong radius and its axis along the chord. The elbow: tube
+// radius 0.1 m, bend radius 0.3 m, 90 degrees, 5 m away, 4 mrad pixels, 5 mm noise (2 cm
+// averaged over 16 frames), bend plane tilted 30 degrees from facing the sensor.
+TEST(BentCylinders, ARegionThatIsAllBendBecomesATorus) {
+  constexpr double kSigma_m = 0.005;
+  std::mt19937 rng(5);
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  const TorusSegmentPrimitive truth = elbow({5, 0, 1}, R, 0.3, 0.1, kPi / 2);
+  const Eigen::Vector3d origin(0, 0, 1.5);
+  std::vector<int> labels;
+  const RangeImage img = imageOf(
+      origin, {5, 0.15, 0.85}, 128, 0.004, kSigma_m, rng,
+      [&](const Eigen::Vector3d& u) {
+        const TorusHit h = torusHitRange(origin, u, truth);
+        return h.hit && h.in_sweep ? h.range_m : NAN;
+      },
+      labels);
+  std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
+  const double chord_radius = std::get<CylinderPrimitive>(prims[0].shape).radius_m;
+  const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
+  ASSERT_EQ(decisions.size(), 1u);
+  ASSERT_TRUE(decisions[0].replaced)
+      << decisions[0].reason << " (cylinder r " << chord_radius << ")";
+  EXPECT_EQ(decisions[0].cylinder_id, "cyl-1");
+  EXPECT_EQ(prims[0].id, "tor-1");
+  EXPECT_EQ(decisions[0].torus_id, "tor-1");
+  EXPECT_EQ(prims[0].region, 0);
+  const auto* t = std::get_if<TorusSegmentPrimitive>(&prims[0].shape);
+  ASSERT_NE(t, nullptr);
+  // Tolerances: 5 mm on the tube (the along-ray fit's own test allows 2 sigma of its interval
+  // over random elbows, tests above), 3 cm on the bend radius and the centre, 0.2 rad on the
+  // sweep (a pixel at the ends).
+  EXPECT_NEAR(t->minor_radius_m, 0.1, 0.005);
+  EXPECT_NEAR(t->major_radius_m, 0.3, 0.03);
+  EXPECT_LT((t->X_FT.translation() - truth.X_FT.translation()).norm(), 0.03);
+  EXPECT_NEAR(std::abs(t->X_FT.linear().col(2).dot(R.col(2))), 1.0, 0.01);
+  EXPECT_NEAR(t->sweep_rad, kPi / 2, 0.2);
+  EXPECT_GE(decisions[0].gain, TorusParams{}.min_gain);
+  EXPECT_GT(decisions[0].halves_angle_rad, 0.5);
+}
+
+TEST(BentCylinders, StraightPipesAndTwoObjectsInOneRegionStayCylinders) {
+  constexpr double kSigma_m = 0.005;
+  std::mt19937 rng(6);
+  const Eigen::Vector3d origin(0, 0, 1.5);
+  // A straight 10 cm pipe, 1 m long, 5 m away: its halves' axes agree.
+  {
+    const Eigen::Vector3d base(5, -0.5, 1.0), axis(0, 1, 0);
+    std::vector<int> labels;
+    const RangeImage img = imageOf(
+        origin, {5, 0, 1}, 128, 0.004, kSigma_m, rng,
+        [&](const Eigen::Vector3d& u) {
+          const auto h = rayCylinderHit(origin, u, base, axis, 0.1);
+          return h && h->axial_m >= 0 && h->axial_m <= 1.0 ? h->range_m : NAN;
+        },
+        labels);
+    std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
+    const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
+    ASSERT_EQ(decisions.size(), 1u);
+    EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
+    EXPECT_EQ(prims[0].id, "cyl-1");
+    EXPECT_TRUE(std::holds_alternative<CylinderPrimitive>(prims[0].shape));
+  }
+  // Two objects in one region (a pump's motor, r 0.08 m, and its casing, r 0.12 m, axes 60
+  // degrees apart) are no bend: the cylinder stays (here no torus explains the pixels within
+  // the noise; in the generated cell 9 at 2 cm it was the halves' radii, 0.16 and 0.05 m).
+  {
+    const Eigen::Vector3d b1(5, -0.5, 1.0), a1(0, 1, 0);
+    const Eigen::Vector3d a2 = Eigen::Vector3d(0, 0.5, std::sqrt(0.75));
+    const Eigen::Vector3d b2 = b1 + 0.45 * a1;
+    std::vector<int> labels;
+    const RangeImage img = imageOf(
+        origin, {5, 0, 1.1}, 128, 0.004, kSigma_m, rng,
+        [&](const Eigen::Vector3d& u) {
+          double best = NAN;
+          for (const auto& [b, a, r, l] :
+               {std::tuple{b1, a1, 0.08, 0.45}, std::tuple{b2, a2, 0.12, 0.4}}) {
+            const auto h = rayCylinderHit(origin, u, b, a, r);
+            if (h && h->axial_m >= 0 && h->axial_m <= l && !(h->range_m >= best)) best = h->range_m;
+          }
+          return best;
+        },
+        labels);
+    std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
+    const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
+    ASSERT_EQ(decisions.size(), 1u);
+    EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
+    EXPECT_TRUE(std::holds_alternative<CylinderPrimitive>(prims[0].shape));
+  }
+}
+
+TEST(BentCylinders, BadInputThrows) {
+  RangeImage img;
+  img.width = img.height = 4;
+  img.ray_F.assign(16, Eigen::Vector3f::UnitX());
+  img.range_m.assign(16, 1.0f);
+  std::vector<Primitive> prims;
+  std::vector<int> labels(15, 0);
+  try {
+    replaceBentCylinders(prims, img, 0.01, labels, TorusParams{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("15 labels"), std::string::npos) << e.what();
+  }
+  labels.assign(16, 0);
+  EXPECT_THROW(replaceBentCylinders(prims, img, -0.01, labels, TorusParams{}), Error);
+  EXPECT_TRUE(replaceBentCylinders(prims, img, 0.01, labels, TorusParams{}).empty());
 }
 
 }  // namespace

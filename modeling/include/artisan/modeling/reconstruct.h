@@ -117,6 +117,7 @@ struct ModelResult {
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
   /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
+  std::vector<BentCylinderDecision> bent_cylinders;  ///< cylinders tested for being a bend
   std::vector<TorusDecision> torus_decisions;
   std::size_t torus_segments = 0;  ///< accepted torus segments
   // Intermediate products, for debug images and tests.

@@ -110,6 +110,10 @@ struct TorusParams {
   /// The iterations run on at most this many pixels (an even subsample); 0 = all. The final
   /// RMS and covariance use all of them.
   std::size_t max_refinement_points = 800;
+  /// Also test every accepted cylinder for being an elbow's bend itself (replaceBentCylinders):
+  /// a region that is mostly a bend passes a cylinder's tests with an inflated radius and an
+  /// axis along the bend's chord.
+  bool replace_bent_cylinders = true;
 };
 
 /// The range at which the ray from `origin` along unit `u` first meets the tube of `torus`
@@ -167,6 +171,33 @@ struct TorusSeed {
 };
 TorusSeed seedTorusFromElbow(const CylinderPrimitive& a, const CylinderPrimitive& b,
                              const TorusParams& params);
+
+/// What replaceBentCylinders decided for one cylinder.
+struct BentCylinderDecision {
+  std::string cylinder_id;  ///< the cylinder's id before the decision
+  std::string torus_id;     ///< the torus that replaced it, when replaced
+  bool replaced = false;
+  std::string reason;             ///< "a bend" or why the cylinder stays
+  double halves_angle_rad = 0.0;  ///< angle between the axes of its two halves' cylinders
+  double halves_sigma_rad = 0.0;  ///< ... and its sigma (the halves' axis sigmas combined)
+  double gain = 0.0;  ///< the torus' likelihood-ratio statistic over the cylinder (min_gain)
+};
+
+/// A "cylinder" that is an elbow's bend: the region's pixels (labels == its region, points of
+/// `image`) are split at the median of their axis coordinate and each half is fitted by a
+/// cylinder; when their radii agree within max_radius_ratio, the circle through the halves'
+/// axis midpoints, tangent to the first half's axis, seeds a torus (minor radius the halves'
+/// mean) that is fitted along the rays (fitTorus, all the region's pixels). The cylinder is
+/// replaced by the torus (id "tor-k", same region and pixels) when the torus passes its own
+/// tests (radii ratio, RMS), its tube radius is the halves' within max_continuation_ratio, and
+/// it beats the cylinder on those pixels by min_gain (the likelihood-ratio statistic of
+/// findTorusSegments, the cylinder's RMS along the rays as the rival's). Cylinders thicker than
+/// max_minor_radius_m or with fewer than min_points pixels are left alone. Throws artisan::Error on
+/// invalid params, sigma_m <= 0 or labels of the wrong size.
+std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& primitives,
+                                                       const RangeImage& image, double sigma_m,
+                                                       const std::vector<int>& labels,
+                                                       const TorusParams& params);
 
 /// What findTorusSegments decided for each elbow joint.
 struct TorusDecision {
