@@ -36,6 +36,7 @@ struct ModelOptions {
   bool timings = false;
   bool refine_poses = false;
   bool no_tori = false;
+  bool no_bent_cylinders = false;
   bool no_plane_merge = false;
   bool no_cones = false;
   bool region_split = false;
@@ -109,6 +110,7 @@ void runModel(const ModelOptions& o) {
   }
   params.sigma_m = o.sigma_m;
   params.torus.enabled = !o.no_tori;
+  params.torus.replace_bent_cylinders = !o.no_bent_cylinders;
   params.merge_coplanar_planes = !o.no_plane_merge;
   // Frames from several sensor poses are several views: each pose's frames are averaged and
   // modelled, then the views are fused into one world model (modeling/fusion.h).
@@ -396,6 +398,9 @@ void addModelCommand(CLI::App& app) {
                 "planes (for comparisons)");
   cmd->add_flag("--no-tori", options->no_tori,
                 "Do not look for pipe elbows (torus segments) at the cylinders' ends");
+  cmd->add_flag("--no-bent-cylinders", options->no_bent_cylinders,
+                "Keep a cylinder whose region is an elbow's bend (its halves' axes disagree) as "
+                "fitted instead of refitting it as a torus (for comparisons)");
   cmd->add_flag("--refine-poses", options->refine_poses,
                 "Several poses: register each view onto the first (point-to-plane ICP) before "
                 "fusing, for poses known only approximately; prints each correction");

@@ -1182,6 +1182,13 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     decision.cylinder_id = prim.id;
     const std::size_t n = pixels.size();
     if (n < params.min_points) continue;
+    // A region longer than a bend can be is not all bend: the centre line's arc at most
+    // max_major_over_minor tube radii about the bend's centre over search_sweep_rad, plus a
+    // tube radius at either end (the cylinder's radius as the tube's: a chord's fit inflates
+    // it, which only lets more regions through).
+    const double longest_bend_m =
+        (params.max_major_over_minor * params.search_sweep_rad + 2.0) * cyl.radius_m;
+    if (cyl.extent_max_m - cyl.extent_min_m > longest_bend_m) continue;
     std::vector<Eigen::Vector3d> points;
     std::vector<double> sigmas;
     points.reserve(n);

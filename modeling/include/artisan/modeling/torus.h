@@ -192,7 +192,9 @@ struct BentCylinderDecision {
 /// tests (radii ratio, RMS), its tube radius is the halves' within max_continuation_ratio, and
 /// it beats the cylinder on those pixels by min_gain (the likelihood-ratio statistic of
 /// findTorusSegments, the cylinder's RMS along the rays as the rival's). Cylinders thicker than
-/// max_minor_radius_m or with fewer than min_points pixels are left alone. Throws artisan::Error on
+/// max_minor_radius_m, with fewer than min_points pixels, or longer than a bend can be
+/// ((max_major_over_minor search_sweep_rad + 2) radii: the arc of the largest bend and a radius
+/// at either end) are left alone. Throws artisan::Error on
 /// invalid params, sigma_m <= 0 or labels of the wrong size.
 std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& primitives,
                                                        const RangeImage& image, double sigma_m,
