@@ -1164,8 +1164,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
   std::map<int, std::size_t> cylinder_of_region;
   for (std::size_t j = 0; j < primitives.size(); ++j) {
     const auto* c = std::get_if<CylinderPrimitive>(&primitives[j].shape);
-    if (c != nullptr && primitives[j].region >= 0 && c->radius_m <= params.max_minor_radius_m)
-      cylinder_of_region[primitives[j].region] = j;
+    if (c != nullptr && primitives[j].region >= 0) cylinder_of_region[primitives[j].region] = j;
   }
   std::map<std::size_t, std::vector<std::size_t>> pixels_of;  // primitive index -> pixels
   for (std::size_t i = 0; i < image.size(); ++i) {
@@ -1283,6 +1282,12 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     const TorusFitResult fit = fitTorus(points, image.p_FS, fit_sigma, seed, params);
     if (!fit.ok) {
       decision.reason = "torus rejected: " + fit.reason;
+      decisions.push_back(decision);
+      continue;
+    }
+    if (!(fit.torus.minor_radius_m <= params.max_minor_radius_m)) {
+      decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +
+                        " m is a vessel's, not a pipe's";
       decisions.push_back(decision);
       continue;
     }
