@@ -380,21 +380,26 @@ TEST(BentCylinders, StraightPipesAndTwoObjectsInOneRegionStayCylinders) {
   constexpr double kSigma_m = 0.005;
   std::mt19937 rng(6);
   const Eigen::Vector3d origin(0, 0, 1.5);
-  // A straight 10 cm pipe, 1 m long, 5 m away: its halves' axes agree.
-  {
-    const Eigen::Vector3d base(5, -0.5, 1.0), axis(0, 1, 0);
+  // Straight 10 cm pipes 5 m away: 0.6 m long, as short as a bend, its halves' axes agree and
+  // it stays; 1.2 m long, longer than any bend (12 radii > (4 x 1.92 + 2)), it is not tried.
+  for (const double length_m : {0.6, 1.2}) {
+    const Eigen::Vector3d base(5, -0.5 * length_m, 1.0), axis(0, 1, 0);
     std::vector<int> labels;
     const RangeImage img = imageOf(
         origin, {5, 0, 1}, 128, 0.004, kSigma_m, rng,
         [&](const Eigen::Vector3d& u) {
           const auto h = rayCylinderHit(origin, u, base, axis, 0.1);
-          return h && h->axial_m >= 0 && h->axial_m <= 1.0 ? h->range_m : NAN;
+          return h && h->axial_m >= 0 && h->axial_m <= length_m ? h->range_m : NAN;
         },
         labels);
     std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
     const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
-    ASSERT_EQ(decisions.size(), 1u);
-    EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
+    if (length_m < 1.0) {
+      ASSERT_EQ(decisions.size(), 1u);
+      EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
+    } else {
+      EXPECT_TRUE(decisions.empty());
+    }
     EXPECT_EQ(prims[0].id, "cyl-1");
     EXPECT_TRUE(std::holds_alternative<CylinderPrimitive>(prims[0].shape));
   }
@@ -404,14 +409,14 @@ TEST(BentCylinders, StraightPipesAndTwoObjectsInOneRegionStayCylinders) {
   {
     const Eigen::Vector3d b1(5, -0.5, 1.0), a1(0, 1, 0);
     const Eigen::Vector3d a2 = Eigen::Vector3d(0, 0.5, std::sqrt(0.75));
-    const Eigen::Vector3d b2 = b1 + 0.45 * a1;
+    const Eigen::Vector3d b2 = b1 + 0.3 * a1;
     std::vector<int> labels;
     const RangeImage img = imageOf(
         origin, {5, 0, 1.1}, 128, 0.004, kSigma_m, rng,
         [&](const Eigen::Vector3d& u) {
           double best = NAN;
           for (const auto& [b, a, r, l] :
-               {std::tuple{b1, a1, 0.08, 0.45}, std::tuple{b2, a2, 0.12, 0.4}}) {
+               {std::tuple{b1, a1, 0.08, 0.3}, std::tuple{b2, a2, 0.12, 0.25}}) {
             const auto h = rayCylinderHit(origin, u, b, a, r);
             if (h && h->axial_m >= 0 && h->axial_m <= l && !(h->range_m >= best)) best = h->range_m;
           }
@@ -419,8 +424,10 @@ TEST(BentCylinders, StraightPipesAndTwoObjectsInOneRegionStayCylinders) {
         },
         labels);
     std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
+    const CylinderPrimitive c = std::get<CylinderPrimitive>(prims[0].shape);
     const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
-    ASSERT_EQ(decisions.size(), 1u);
+    ASSERT_EQ(decisions.size(), 1u)
+        << "cylinder r " << c.radius_m << " m, length " << c.extent_max_m - c.extent_min_m << " m";
     EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
     EXPECT_TRUE(std::holds_alternative<CylinderPrimitive>(prims[0].shape));
   }
