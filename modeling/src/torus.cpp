@@ -1220,11 +1220,16 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       decisions.push_back(decision);
       continue;
     }
-    // A bend's halves are one tube: the same radius (else a reducer, or two objects in one
-    // region: a pump's motor and casing).
+    // A bend's halves are one tube: the same radius within max_radius_ratio or within 3 sigma
+    // of their difference (a cylinder fitted to half a bend is loose: 0.13 against 0.10 m at
+    // 2 sigma on tests/e2e/elbow.yaml's bend alone); else a reducer, or two objects in one
+    // region (a pump's motor and casing: 0.16 against 0.05 m, 16 sigma).
     const double r0 = fits[0].cylinder.radius_m, r1 = fits[1].cylinder.radius_m;
-    if (!(std::max(r0, r1) <= params.max_radius_ratio * std::min(r0, r1))) {
-      decision.reason = "the halves' radii " + format(r0) + " and " + format(r1) + " m differ";
+    const double sigma_dr = std::hypot(fits[0].sigma_radius_m, fits[1].sigma_radius_m);
+    if (!(std::max(r0, r1) <= params.max_radius_ratio * std::min(r0, r1)) &&
+        !(std::abs(r0 - r1) <= 3.0 * sigma_dr)) {
+      decision.reason = "the halves' radii " + format(r0) + " and " + format(r1) +
+                        " m differ (by " + format(std::abs(r0 - r1) / sigma_dr) + " sigma)";
       decisions.push_back(decision);
       continue;
     }
@@ -1293,7 +1298,9 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     }
     const double tube_ratio =
         std::max(fit.torus.minor_radius_m, minor) / std::min(fit.torus.minor_radius_m, minor);
-    if (!(tube_ratio <= params.max_continuation_ratio)) {
+    // ... within max_continuation_ratio of the halves' mean radius, or 3 sigma of it.
+    if (!(tube_ratio <= params.max_continuation_ratio) &&
+        !(std::abs(fit.torus.minor_radius_m - minor) <= 1.5 * sigma_dr)) {
       decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +
                         " m is not the halves' " + format(minor) + " m";
       decisions.push_back(decision);

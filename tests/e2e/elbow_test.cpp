@@ -73,4 +73,39 @@ TEST(Elbow, TorusSegmentFoundAtTwoCentimetreNoise) {
   }
 }
 
+// The same elbow without its pipes (tests/e2e/bend.yaml): a region that is all bend, which a
+// cylinder fits along the bend's chord (r 0.15-0.16 m for the 0.1 m tube). Measured (seeds
+// 1-8, 2 cm, 16 frames): with `--no-bent-cylinders` 4 false cylinders and no torus; by default
+// the bend is a torus on seeds 1, 3 and 8 (tube -3.6..+1.5 mm; bend radius -5..+51 mm: seed 3
+// fits 0.30 m, its bend seen over 64 degrees), one false cylinder is left (seed 6: its torus
+// has R / r 5.2 > 4) and on the other four no cylinder is found at all. Asserted: at least 3
+// tori, each tube within 6 mm (kMinorRadiusTol_m) and its bend radius within 6 cm; at most one
+// false cylinder; no false torus.
+TEST(Elbow, ALoneBendIsATorusNotACylinder) {
+  constexpr double kLoneMajorRadiusTol_m = 0.06;
+  int tori = 0, false_cylinders = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    artisan::e2e::ChainRun chain;
+    artisan::e2e::scanModelEval("bend.yaml", "bend" + std::to_string(seed),
+                                "--frames 16 --noise 0.02 --seed " + std::to_string(seed), chain);
+    ASSERT_FALSE(chain.eval.is_null());
+    const nlohmann::json& report = chain.eval;
+    ASSERT_EQ(report.at("tori").size(), 1u);
+    EXPECT_TRUE(report.at("false_tori").empty()) << "seed " << seed << ": " << report["false_tori"];
+    false_cylinders += static_cast<int>(report.at("false_cylinders").size());
+    const auto& bend = report["tori"][0];
+    if (!bend.at("found").get<bool>()) continue;
+    ++tori;
+    const double minor = bend.at("minor_radius_error_m").get<double>();
+    const double major = bend.at("major_radius_error_m").get<double>();
+    std::printf("seed %d: torus, minor radius error %+.1f mm, major %+.1f mm\n", seed, 1000 * minor,
+                1000 * major);
+    EXPECT_LT(std::abs(minor), kMinorRadiusTol_m) << "seed " << seed;
+    EXPECT_LT(std::abs(major), kLoneMajorRadiusTol_m) << "seed " << seed;
+  }
+  std::printf("lone bend, seeds 1-8: %d tori, %d false cylinders\n", tori, false_cylinders);
+  EXPECT_GE(tori, 3);
+  EXPECT_LE(false_cylinders, 1);
+}
+
 }  // namespace
