@@ -253,6 +253,7 @@ void runModel(const ModelOptions& o) {
     for (const auto& d : result.bent_cylinders) {
       j["bent_cylinders"].push_back({{"cylinder", d.cylinder_id},
                                      {"torus", d.torus_id},
+                                     {"quadric", d.quadric_id},
                                      {"replaced", d.replaced},
                                      {"reason", d.reason},
                                      {"halves_angle_rad", d.halves_angle_rad},
@@ -345,6 +346,10 @@ void runModel(const ModelOptions& o) {
         pixels, result.fragment_absorptions.size(), removed);
   }
   for (const auto& d : result.bent_cylinders) {
+    if (!d.quadric_id.empty()) {
+      std::printf("%s: a bend that no torus explains (%s); kept as %s\n", d.cylinder_id.c_str(),
+                  d.reason.c_str(), d.quadric_id.c_str());
+    }
     if (!d.replaced) continue;
     std::printf(
         "%s: a bend, not a pipe (its halves' axes %.0f deg apart); replaced by %s (gain %.0f)\n",

@@ -14,6 +14,7 @@
 #include "artisan/common/error.h"
 #include "artisan/modeling/connectivity.h"
 #include "artisan/modeling/extraction.h"
+#include "artisan/modeling/moments.h"
 #include "artisan/modeling/uncertainty.h"
 #include "small_util.h"
 
@@ -283,6 +284,9 @@ void validate(const TorusParams& p) {
                        "max_end_angle_rad > 0; got ",
                        p.search_bend_directions, ", ", p.search_major_steps, ", ",
                        p.search_sweep_rad, ", ", p.max_end_offset_minor, ", ", p.max_end_angle_rad);
+  ARTISAN_THROW_UNLESS(
+      p.min_bent_halves_angle_rad > 0 && p.min_bent_halves_angle_rad < std::numbers::pi,
+      "torus: min_bent_halves_angle_rad must be in (0, pi), got ", p.min_bent_halves_angle_rad);
   ARTISAN_THROW_UNLESS(
       p.max_rms_sigma > 0 && p.min_gain > 0 && p.huber_sigma > 0 && p.max_iterations >= 1,
       "torus: max_rms_sigma, min_gain and huber_sigma must be > 0 and "
@@ -1245,6 +1249,33 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     }
     decision.halves_angle_rad = std::acos(std::clamp(d[0].dot(d[1]), -1.0, 1.0));
     decision.halves_sigma_rad = std::hypot(fits[0].sigma_axis_rad, fits[1].sigma_axis_rad);
+    // A region whose halves bend apart by min_bent_halves_angle_rad and 3 sigma, but which no
+    // torus explains, is not one straight pipe either: an unclassified quadric.
+    const auto notStraight = [&] {
+      if (!(decision.halves_angle_rad > params.min_bent_halves_angle_rad) ||
+          !(decision.halves_sigma_rad > 0) ||
+          !(decision.halves_angle_rad > 3.0 * decision.halves_sigma_rad))
+        return;
+      const QuadricFit qf = fitQuadric(points, QuadricNormalization::kTaubin);
+      if (!qf.ok) return;
+      QuadricPrimitive shape;
+      shape.coefficients = qf.coefficients_F;
+      int next_quad = 1;
+      for (const Primitive& q : primitives) {
+        if (q.id.rfind("quad-", 0) == 0)
+          next_quad = std::max(next_quad, std::stoi(q.id.substr(5)) + 1);
+      }
+      prim.shape = shape;
+      prim.id = "quad-" + std::to_string(next_quad);
+      prim.fit_rms_m = std::sqrt(qf.error / static_cast<double>(points.size()));
+      prim.sigma_radius_m = prim.sigma_axis_rad = prim.sigma_position_m =
+          std::numeric_limits<double>::quiet_NaN();
+      decision.quadric_id = prim.id;
+      decision.reason += "; not one straight pipe: its halves' axes " +
+                         format(decision.halves_angle_rad * 180.0 / std::numbers::pi) +
+                         " deg apart (" +
+                         format(decision.halves_angle_rad / decision.halves_sigma_rad) + " sigma)";
+    };
     const Eigen::Vector3d z = d[0].cross(d[1]);
     if (z.norm() < 1e-3) {
       decision.reason = "the halves' axes are parallel";
@@ -1287,12 +1318,14 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     const TorusFitResult fit = fitTorus(points, image.p_FS, fit_sigma, seed, params);
     if (!fit.ok) {
       decision.reason = "torus rejected: " + fit.reason;
+      notStraight();
       decisions.push_back(decision);
       continue;
     }
     if (!(fit.torus.minor_radius_m <= params.max_minor_radius_m)) {
       decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +
                         " m is a vessel's, not a pipe's";
+      notStraight();
       decisions.push_back(decision);
       continue;
     }
@@ -1303,6 +1336,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
         !(std::abs(fit.torus.minor_radius_m - minor) <= 1.5 * sigma_dr)) {
       decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +
                         " m is not the halves' " + format(minor) + " m";
+      notStraight();
       decisions.push_back(decision);
       continue;
     }

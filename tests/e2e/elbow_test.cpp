@@ -77,10 +77,10 @@ TEST(Elbow, TorusSegmentFoundAtTwoCentimetreNoise) {
 // cylinder fits along the bend's chord (r 0.15-0.16 m for the 0.1 m tube). Measured (seeds
 // 1-8, 2 cm, 16 frames): with `--no-bent-cylinders` 4 false cylinders and no torus; by default
 // the bend is a torus on seeds 1, 3 and 8 (tube -3.6..+1.5 mm; bend radius -5..+51 mm: seed 3
-// fits 0.30 m, its bend seen over 64 degrees), one false cylinder is left (seed 6: its torus
-// has R / r 5.2 > 4) and on the other four no cylinder is found at all. Asserted: at least 3
-// tori, each tube within 6 mm (kMinorRadiusTol_m) and its bend radius within 6 cm; at most one
-// false cylinder; no false torus.
+// fits 0.30 m, its bend seen over 64 degrees), an unclassified quadric on seed 6 (its torus has
+// R / r 5.2 > 4, its halves bend apart) and on the other four no cylinder is found at all.
+// Asserted: at least 3 tori, each tube within 6 mm (kMinorRadiusTol_m) and its bend radius
+// within 6 cm; no false cylinder; no false torus.
 TEST(Elbow, ALoneBendIsATorusNotACylinder) {
   constexpr double kLoneMajorRadiusTol_m = 0.06;
   int tori = 0, false_cylinders = 0;
@@ -105,7 +105,7 @@ TEST(Elbow, ALoneBendIsATorusNotACylinder) {
   }
   std::printf("lone bend, seeds 1-8: %d tori, %d false cylinders\n", tori, false_cylinders);
   EXPECT_GE(tori, 3);
-  EXPECT_LE(false_cylinders, 1);
+  EXPECT_EQ(false_cylinders, 0);
 }
 
 }  // namespace

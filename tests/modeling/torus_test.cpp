@@ -376,6 +376,37 @@ TEST(BentCylinders, ARegionThatIsAllBendBecomesATorus) {
   EXPECT_GT(decisions[0].halves_angle_rad, 0.5);
 }
 
+// A pipe bent over a radius of 6 tubes (beyond the elbows' 1.2-4 that a torus may have): its
+// torus is rejected, but its halves' axes are far apart, so it is no straight pipe either and
+// becomes an unclassified quadric.
+TEST(BentCylinders, ABendNoTorusMayExplainIsAQuadricNotAPipe) {
+  constexpr double kSigma_m = 0.005;
+  std::mt19937 rng(8);
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  const TorusSegmentPrimitive truth = elbow({5, -0.3, 1.3}, R, 0.6, 0.1, kPi / 2);
+  const Eigen::Vector3d origin(0, 0, 1.5);
+  std::vector<int> labels;
+  const RangeImage img = imageOf(
+      origin, {5, 0.0, 1.0}, 160, 0.004, kSigma_m, rng,
+      [&](const Eigen::Vector3d& u) {
+        const TorusHit h = torusHitRange(origin, u, truth);
+        return h.hit && h.in_sweep ? h.range_m : NAN;
+      },
+      labels);
+  std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
+  const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
+  ASSERT_EQ(decisions.size(), 1u);
+  std::printf("bent pipe, R = 6 r: %s\n", decisions[0].reason.c_str());
+  EXPECT_FALSE(decisions[0].replaced) << decisions[0].reason;
+  EXPECT_EQ(decisions[0].quadric_id, "quad-1") << decisions[0].reason;
+  EXPECT_TRUE(std::holds_alternative<QuadricPrimitive>(prims[0].shape)) << decisions[0].reason;
+  EXPECT_EQ(prims[0].id, "quad-1");
+  EXPECT_EQ(prims[0].region, 0);
+  EXPECT_GT(decisions[0].halves_angle_rad, TorusParams{}.min_bent_halves_angle_rad);
+  EXPECT_NE(decisions[0].reason.find("not one straight pipe"), std::string::npos)
+      << decisions[0].reason;
+}
+
 TEST(BentCylinders, StraightPipesAndTwoObjectsInOneRegionStayCylinders) {
   constexpr double kSigma_m = 0.005;
   std::mt19937 rng(6);
@@ -448,6 +479,9 @@ TEST(BentCylinders, BadInputThrows) {
   }
   labels.assign(16, 0);
   EXPECT_THROW(replaceBentCylinders(prims, img, -0.01, labels, TorusParams{}), Error);
+  TorusParams bad;
+  bad.min_bent_halves_angle_rad = 0.0;
+  EXPECT_THROW(replaceBentCylinders(prims, img, 0.01, labels, bad), Error);
   EXPECT_TRUE(replaceBentCylinders(prims, img, 0.01, labels, TorusParams{}).empty());
 }
 

@@ -29,6 +29,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstddef>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -114,6 +115,11 @@ struct TorusParams {
   /// a region that is mostly a bend passes a cylinder's tests with an inflated radius and an
   /// axis along the bend's chord.
   bool replace_bent_cylinders = true;
+  /// ... and when no torus explains such a region but its halves' axes are this far apart
+  /// (radians) and 3 of their sigmas, it is no straight pipe either: reported as an
+  /// unclassified quadric. Default 15 degrees: the halves of a 30 degree bend; the straight
+  /// pipes of the 45 scans in docs/accuracy.md section 12 came out within 8.6 degrees.
+  double min_bent_halves_angle_rad = 15.0 * std::numbers::pi / 180.0;
 };
 
 /// The range at which the ray from `origin` along unit `u` first meets the tube of `torus`
@@ -176,6 +182,7 @@ TorusSeed seedTorusFromElbow(const CylinderPrimitive& a, const CylinderPrimitive
 struct BentCylinderDecision {
   std::string cylinder_id;  ///< the cylinder's id before the decision
   std::string torus_id;     ///< the torus that replaced it, when replaced
+  std::string quadric_id;   ///< the unclassified quadric it became (bent, no torus), or empty
   bool replaced = false;
   std::string reason;             ///< "a bend" or why the cylinder stays
   double halves_angle_rad = 0.0;  ///< angle between the axes of its two halves' cylinders
@@ -191,7 +198,9 @@ struct BentCylinderDecision {
 /// replaced by the torus (id "tor-k", same region and pixels) when the torus passes its own
 /// tests (radii ratio, RMS), its tube radius is the halves' within max_continuation_ratio, and
 /// it beats the cylinder on those pixels by min_gain (the likelihood-ratio statistic of
-/// findTorusSegments, the cylinder's RMS along the rays as the rival's). Cylinders thicker than
+/// findTorusSegments, the cylinder's RMS along the rays as the rival's). When the torus fails
+/// its own tests while the halves' axes are min_bent_halves_angle_rad and 3 sigma apart, the
+/// cylinder becomes an unclassified quadric (id "quad-k", quadric_id). Cylinders thicker than
 /// max_minor_radius_m, with fewer than min_points pixels, or longer than a bend can be
 /// ((max_major_over_minor search_sweep_rad + 2) radii: the arc of the largest bend and a radius
 /// at either end) are left alone. Throws artisan::Error on
