@@ -284,6 +284,9 @@ void validate(const TorusParams& p) {
                        "max_end_angle_rad > 0; got ",
                        p.search_bend_directions, ", ", p.search_major_steps, ", ",
                        p.search_sweep_rad, ", ", p.max_end_offset_minor, ", ", p.max_end_angle_rad);
+  ARTISAN_THROW_UNLESS(p.min_bent_cylinder_points >= 8,
+                       "torus: min_bent_cylinder_points must be >= 8, got ",
+                       p.min_bent_cylinder_points);
   ARTISAN_THROW_UNLESS(
       p.min_bent_halves_angle_rad > 0 && p.min_bent_halves_angle_rad < std::numbers::pi,
       "torus: min_bent_halves_angle_rad must be in (0, pi), got ", p.min_bent_halves_angle_rad);
@@ -1184,7 +1187,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     BentCylinderDecision decision;
     decision.cylinder_id = prim.id;
     const std::size_t n = pixels.size();
-    if (n < params.min_points) continue;
+    if (n < params.min_bent_cylinder_points) continue;
     // A region longer than a bend can be is not all bend: the centre line's arc at most
     // max_major_over_minor tube radii about the bend's centre over search_sweep_rad, plus a
     // tube radius at either end (the cylinder's radius as the tube's: a chord's fit inflates
@@ -1217,10 +1220,16 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       relaxed.sphere.enabled = false;
       relaxed.cone.enabled = false;
       fits[h] = fitCylinder(half[h], image.p_FS, fit_sigma, relaxed);
-      halves_ok = halves_ok && fits[h].ok;
+      // A radius under the extraction's minimum or no sigma: the fit degenerated (a few
+      // columns of points that any thin cylinder grazes).
+      halves_ok = halves_ok && fits[h].ok &&
+                  fits[h].cylinder.radius_m >= ExtractionParams{}.min_radius_m &&
+                  std::isfinite(fits[h].sigma_radius_m);
     }
     if (!halves_ok) {
-      decision.reason = "a half's cylinder fit failed";
+      decision.reason = "a half's cylinder fit failed or degenerated (radii " +
+                        format(fits[0].cylinder.radius_m) + " and " +
+                        format(fits[1].cylinder.radius_m) + " m)";
       decisions.push_back(decision);
       continue;
     }

@@ -120,6 +120,11 @@ struct TorusParams {
   /// unclassified quadric. Default 15 degrees: the halves of a 30 degree bend; the straight
   /// pipes of the 45 scans in docs/accuracy.md section 12 came out within 8.6 degrees.
   double min_bent_halves_angle_rad = 15.0 * std::numbers::pi / 180.0;
+  /// Cylinders of fewer pixels are not tested (>= 8). Default 30, a cylinder's own minimum
+  /// (ExtractionParams::min_cylinder_points): from 30 to min_points - 1 pixels a region can
+  /// only be found bent (fitTorus needs min_points), not replaced by a torus. Measured: 40
+  /// instead left generated cell 8's 31-pixel elbow cylinder (halves 24.5 degrees apart).
+  std::size_t min_bent_cylinder_points = 30;
 };
 
 /// The range at which the ray from `origin` along unit `u` first meets the tube of `torus`
@@ -200,11 +205,11 @@ struct BentCylinderDecision {
 /// it beats the cylinder on those pixels by min_gain (the likelihood-ratio statistic of
 /// findTorusSegments, the cylinder's RMS along the rays as the rival's). When the torus fails
 /// its own tests while the halves' axes are min_bent_halves_angle_rad and 3 sigma apart, the
-/// cylinder becomes an unclassified quadric (id "quad-k", quadric_id). Cylinders thicker than
-/// max_minor_radius_m, with fewer than min_points pixels, or longer than a bend can be
-/// ((max_major_over_minor search_sweep_rad + 2) radii: the arc of the largest bend and a radius
-/// at either end) are left alone. Throws artisan::Error on
-/// invalid params, sigma_m <= 0 or labels of the wrong size.
+/// cylinder becomes an unclassified quadric (id "quad-k", quadric_id). Cylinders with fewer
+/// than min_bent_cylinder_points pixels or longer than a bend can be ((max_major_over_minor
+/// search_sweep_rad + 2) radii: the arc of the largest bend and a radius at either end) are
+/// left alone; a torus thicker than max_minor_radius_m replaces none (a vessel's head). Throws
+/// artisan::Error on invalid params, sigma_m <= 0 or labels of the wrong size.
 std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& primitives,
                                                        const RangeImage& image, double sigma_m,
                                                        const std::vector<int>& labels,
