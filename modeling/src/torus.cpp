@@ -306,6 +306,16 @@ double angleAbout(const TorusSegmentPrimitive& t, const Eigen::Vector3d& p_F, do
   return theta;
 }
 
+/// One more than the largest number of the primitives' ids "<prefix>N" (1 when there is none).
+int nextNumber(const std::vector<Primitive>& primitives, const std::string& prefix) {
+  int next = 1;
+  for (const Primitive& p : primitives) {
+    if (p.id.rfind(prefix, 0) == 0)
+      next = std::max(next, std::stoi(p.id.substr(prefix.size())) + 1);
+  }
+  return next;
+}
+
 /// Rotates the torus' frame about z_T so its arc runs over [theta0, theta1] (radians).
 void setArc(TorusSegmentPrimitive& t, double theta0, double theta1) {
   t.X_FT.linear() = t.X_FT.linear() * Eigen::AngleAxisd(theta0, Eigen::Vector3d::UnitZ()).matrix();
@@ -766,10 +776,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
   validate(params);
   std::vector<TorusDecision> decisions;
   if (!params.enabled) return decisions;
-  int next_id = 1;
-  for (const Primitive& p : primitives) {
-    if (p.id.rfind("tor-", 0) == 0) next_id = std::max(next_id, std::stoi(p.id.substr(4)) + 1);
-  }
+  int next_id = nextNumber(primitives, "tor-");
   // The candidates: pixels no plane, cylinder, sphere or box explains. A plane's or a
   // cylinder's region claims only the pixels its model explains (within the gate): a pipe's
   // region often takes in part of its bend. Spheres' and boxes' regions claim all theirs.
@@ -1164,10 +1171,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
   validate(params);
   std::vector<BentCylinderDecision> decisions;
   if (!params.enabled || !params.replace_bent_cylinders) return decisions;
-  int next_id = 1;
-  for (const Primitive& p : primitives) {
-    if (p.id.rfind("tor-", 0) == 0) next_id = std::max(next_id, std::stoi(p.id.substr(4)) + 1);
-  }
+  int next_id = nextNumber(primitives, "tor-");
   std::map<int, std::size_t> cylinder_of_region;
   for (std::size_t j = 0; j < primitives.size(); ++j) {
     const auto* c = std::get_if<CylinderPrimitive>(&primitives[j].shape);
@@ -1269,13 +1273,8 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       if (!qf.ok) return;
       QuadricPrimitive shape;
       shape.coefficients = qf.coefficients_F;
-      int next_quad = 1;
-      for (const Primitive& q : primitives) {
-        if (q.id.rfind("quad-", 0) == 0)
-          next_quad = std::max(next_quad, std::stoi(q.id.substr(5)) + 1);
-      }
       prim.shape = shape;
-      prim.id = "quad-" + std::to_string(next_quad);
+      prim.id = "quad-" + std::to_string(nextNumber(primitives, "quad-"));
       prim.fit_rms_m = std::sqrt(qf.error / static_cast<double>(points.size()));
       prim.sigma_radius_m = prim.sigma_axis_rad = prim.sigma_position_m =
           std::numeric_limits<double>::quiet_NaN();

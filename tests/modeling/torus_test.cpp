@@ -333,6 +333,19 @@ std::vector<Primitive> cylinderOf(const RangeImage& img, const std::vector<int>&
   return {p};
 }
 
+// imageOf a torus segment alone.
+RangeImage imageOfTorus(const TorusSegmentPrimitive& truth, const Eigen::Vector3d& origin,
+                        const Eigen::Vector3d& target, int size, double sigma_m, std::mt19937& rng,
+                        std::vector<int>& labels) {
+  return imageOf(
+      origin, target, size, 0.004, sigma_m, rng,
+      [&](const Eigen::Vector3d& u) {
+        const TorusHit h = torusHitRange(origin, u, truth);
+        return h.hit && h.in_sweep ? h.range_m : NAN;
+      },
+      labels);
+}
+
 // A region that is all bend (segmentation split the straight pipes off, or they are hidden)
 // passes a cylinder's tests with a wrong radius and its axis along the chord. The elbow: tube
 // radius 0.1 m, bend radius 0.3 m, 90 degrees, 5 m away, 4 mrad pixels, 5 mm noise (2 cm
@@ -345,13 +358,7 @@ TEST(BentCylinders, ARegionThatIsAllBendBecomesATorus) {
   const TorusSegmentPrimitive truth = elbow({5, 0, 1}, R, 0.3, 0.1, kPi / 2);
   const Eigen::Vector3d origin(0, 0, 1.5);
   std::vector<int> labels;
-  const RangeImage img = imageOf(
-      origin, {5, 0.15, 0.85}, 128, 0.004, kSigma_m, rng,
-      [&](const Eigen::Vector3d& u) {
-        const TorusHit h = torusHitRange(origin, u, truth);
-        return h.hit && h.in_sweep ? h.range_m : NAN;
-      },
-      labels);
+  const RangeImage img = imageOfTorus(truth, origin, {5, 0.15, 0.85}, 128, kSigma_m, rng, labels);
   std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
   const double chord_radius = std::get<CylinderPrimitive>(prims[0].shape).radius_m;
   const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
@@ -386,13 +393,7 @@ TEST(BentCylinders, ABendNoTorusMayExplainIsAQuadricNotAPipe) {
   const TorusSegmentPrimitive truth = elbow({5, -0.3, 1.3}, R, 0.6, 0.1, kPi / 2);
   const Eigen::Vector3d origin(0, 0, 1.5);
   std::vector<int> labels;
-  const RangeImage img = imageOf(
-      origin, {5, 0.0, 1.0}, 160, 0.004, kSigma_m, rng,
-      [&](const Eigen::Vector3d& u) {
-        const TorusHit h = torusHitRange(origin, u, truth);
-        return h.hit && h.in_sweep ? h.range_m : NAN;
-      },
-      labels);
+  const RangeImage img = imageOfTorus(truth, origin, {5, 0.0, 1.0}, 160, kSigma_m, rng, labels);
   std::vector<Primitive> prims = cylinderOf(img, labels, kSigma_m);
   const auto decisions = replaceBentCylinders(prims, img, kSigma_m, labels, TorusParams{});
   ASSERT_EQ(decisions.size(), 1u);
