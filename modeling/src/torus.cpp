@@ -1225,10 +1225,27 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       relaxed.cone.enabled = false;
       fits[h] = fitCylinder(half[h], image.p_FS, fit_sigma, relaxed);
       // A radius under the extraction's minimum or no sigma: the fit degenerated (a few
-      // columns of points that any thin cylinder grazes).
-      halves_ok = halves_ok && fits[h].ok &&
-                  fits[h].cylinder.radius_m >= ExtractionParams{}.min_radius_m &&
-                  std::isfinite(fits[h].sigma_radius_m);
+      // columns of points that any thin cylinder grazes) ...
+      const auto sane = [](const CylinderFitResult& f) {
+        return f.ok && f.cylinder.radius_m >= ExtractionParams{}.min_radius_m &&
+               std::isfinite(f.sigma_radius_m);
+      };
+      if (!sane(fits[h])) {
+        // ... then it starts again from the whole region's cylinder.
+        std::vector<RayPoint> rays;
+        rays.reserve(half[h].size());
+        for (const Eigen::Vector3d& q : half[h]) rays.push_back({q, image.p_FS, fit_sigma});
+        const AlongRayCylinderFit again = fitCylinderAlongRays(rays, cyl);
+        if (again.ok) {
+          fits[h].ok = true;
+          fits[h].cylinder = again.cylinder;
+          fits[h].rms_m = again.rms_m;
+          fits[h].sigma_radius_m = again.sigma_radius_m;
+          fits[h].sigma_axis_rad = again.sigma_axis_rad;
+          fits[h].sigma_position_m = again.sigma_position_m;
+        }
+      }
+      halves_ok = halves_ok && sane(fits[h]);
     }
     if (!halves_ok) {
       decision.reason = "a half's cylinder fit failed or degenerated (radii " +
