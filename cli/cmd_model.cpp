@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <string>
 #include <variant>
 #include <vector>
@@ -353,8 +354,8 @@ void runModel(const ModelOptions& o) {
     if (!d.replaced) continue;
     std::printf(
         "%s: a bend, not a pipe (its halves' axes %.0f deg apart); replaced by %s (gain %.0f)\n",
-        d.cylinder_id.c_str(), d.halves_angle_rad * 180.0 / 3.14159265358979323846,
-        d.torus_id.c_str(), d.gain);
+        d.cylinder_id.c_str(), d.halves_angle_rad * 180.0 / std::numbers::pi, d.torus_id.c_str(),
+        d.gain);
   }
   for (const auto& m : result.coplanar_plane_merges) {
     std::string pieces;
@@ -405,7 +406,8 @@ void addModelCommand(CLI::App& app) {
                 "Do not look for pipe elbows (torus segments) at the cylinders' ends");
   cmd->add_flag("--no-bent-cylinders", options->no_bent_cylinders,
                 "Keep a cylinder whose region is an elbow's bend (its halves' axes disagree) as "
-                "fitted instead of refitting it as a torus (for comparisons)");
+                "fitted instead of refitting it as a torus or reporting it as an unclassified "
+                "quadric (for comparisons)");
   cmd->add_flag("--refine-poses", options->refine_poses,
                 "Several poses: register each view onto the first (point-to-plane ICP) before "
                 "fusing, for poses known only approximately; prints each correction");

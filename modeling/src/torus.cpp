@@ -1187,7 +1187,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
   }
   for (const auto& [j, pixels] : pixels_of) {
     Primitive& prim = primitives[j];
-    const auto& cyl = std::get<CylinderPrimitive>(prim.shape);
+    const CylinderPrimitive cyl = std::get<CylinderPrimitive>(prim.shape);  // prim may change
     BentCylinderDecision decision;
     decision.cylinder_id = prim.id;
     const std::size_t n = pixels.size();
@@ -1354,9 +1354,10 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       decisions.push_back(decision);
       continue;
     }
+    // The tube is the halves': within max_continuation_ratio of their mean radius, or within
+    // 3 sigma of it.
     const double tube_ratio =
         std::max(fit.torus.minor_radius_m, minor) / std::min(fit.torus.minor_radius_m, minor);
-    // ... within max_continuation_ratio of the halves' mean radius, or 3 sigma of it.
     if (!(tube_ratio <= params.max_continuation_ratio) &&
         !(std::abs(fit.torus.minor_radius_m - minor) <= 1.5 * sigma_dr)) {
       decision.reason = "the torus' tube radius " + format(fit.torus.minor_radius_m) +

@@ -116,8 +116,10 @@ struct ModelResult {
   std::vector<FragmentAbsorption> fragment_absorptions;
   /// What the support refinement did to each cylinder (empty when disabled).
   std::vector<SupportRefinement> support_refinements;
+  /// What replaceBentCylinders decided for each cylinder it tested (its tori and quadrics are
+  /// in primitives, in the cylinders' places).
+  std::vector<BentCylinderDecision> bent_cylinders;
   /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
-  std::vector<BentCylinderDecision> bent_cylinders;  ///< cylinders tested for being a bend
   std::vector<TorusDecision> torus_decisions;
   std::size_t torus_segments = 0;  ///< accepted torus segments
   // Intermediate products, for debug images and tests.
