@@ -316,6 +316,20 @@ int nextNumber(const std::vector<Primitive>& primitives, const std::string& pref
   return next;
 }
 
+/// The noise of pixel i: the image's own (RangeImage::sigma_px) where it has one, else sigma_m.
+double pixelSigma(const RangeImage& image, std::size_t i, double sigma_m) {
+  const bool own =
+      !image.sigma_px.empty() && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0;
+  return own ? static_cast<double>(image.sigma_px[i]) : sigma_m;
+}
+
+/// The likelihood-ratio statistic of a model of RMS rms_m over a rival of RMS rival_rms_m on n
+/// points: n (rival_rms^2 - s^2) / s^2, s = max(rms_m, sigma_m) (TorusParams::min_gain).
+double gainOverRival(std::size_t n, double rival_rms_m, double rms_m, double sigma_m) {
+  const double ref2 = std::max(rms_m * rms_m, sigma_m * sigma_m);
+  return static_cast<double>(n) * (rival_rms_m * rival_rms_m - ref2) / std::max(ref2, 1e-18);
+}
+
 /// Rotates the torus' frame about z_T so its arc runs over [theta0, theta1] (radians).
 void setArc(TorusSegmentPrimitive& t, double theta0, double theta1) {
   t.X_FT.linear() = t.X_FT.linear() * Eigen::AngleAxisd(theta0, Eigen::Vector3d::UnitZ()).matrix();
@@ -794,10 +808,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
     if (!std::isfinite(range)) continue;
     const Eigen::Vector3d u = image.ray_F[i].cast<double>();
     if (!u.allFinite()) continue;
-    double sigma = sigma_m;
-    if (!image.sigma_px.empty() && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0) {
-      sigma = image.sigma_px[i];
-    }
+    const double sigma = pixelSigma(image, i, sigma_m);
     const Eigen::Vector3d p_F = image.p_FS + static_cast<double>(range) * u;
     if (!labels.empty() && labels[i] >= 0) {
       const auto it = claimed.find(labels[i]);
@@ -1030,9 +1041,8 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
       }
       // The rivals on the same pixels.
       const std::size_t n = h_sel.points.size();
-      const double ref2 = std::max(h_fit.rms_m * h_fit.rms_m, fit_sigma * fit_sigma);
       const auto gainOver = [&](double rival_rms_m) {
-        return static_cast<double>(n) * (rival_rms_m * rival_rms_m - ref2) / std::max(ref2, 1e-18);
+        return gainOverRival(n, rival_rms_m, h_fit.rms_m, fit_sigma);
       };
       double cyl_sq = 0.0;
       for (const Eigen::Vector3d& q : h_sel.points) {
@@ -1203,11 +1213,8 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     std::vector<double> sigmas;
     points.reserve(n);
     for (const std::size_t i : pixels) {
-      points.push_back(image.p_FS +
-                       static_cast<double>(image.range_m[i]) * image.ray_F[i].cast<double>());
-      const bool own =
-          !image.sigma_px.empty() && std::isfinite(image.sigma_px[i]) && image.sigma_px[i] > 0;
-      sigmas.push_back(own ? image.sigma_px[i] : sigma_m);
+      points.push_back(image.point_F(i));
+      sigmas.push_back(pixelSigma(image, i, sigma_m));
     }
     const double fit_sigma = median(sigmas);
     // The halves along the cylinder's axis.
@@ -1217,6 +1224,12 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     std::sort(along.begin(), along.end());
     std::array<std::vector<Eigen::Vector3d>, 2> half;
     for (std::size_t k = 0; k < n; ++k) half[k < n / 2 ? 0 : 1].push_back(points[along[k].second]);
+    // A radius under the extraction's minimum or no sigma: the fit degenerated (a few columns
+    // of points that any thin cylinder grazes) ...
+    const auto sane = [](const CylinderFitResult& f) {
+      return f.ok && f.cylinder.radius_m >= ExtractionParams{}.min_radius_m &&
+             std::isfinite(f.sigma_radius_m);
+    };
     std::array<CylinderFitResult, 2> fits;
     bool halves_ok = true;
     for (int h = 0; h < 2; ++h) {
@@ -1224,12 +1237,6 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
       relaxed.sphere.enabled = false;
       relaxed.cone.enabled = false;
       fits[h] = fitCylinder(half[h], image.p_FS, fit_sigma, relaxed);
-      // A radius under the extraction's minimum or no sigma: the fit degenerated (a few
-      // columns of points that any thin cylinder grazes) ...
-      const auto sane = [](const CylinderFitResult& f) {
-        return f.ok && f.cylinder.radius_m >= ExtractionParams{}.min_radius_m &&
-               std::isfinite(f.sigma_radius_m);
-      };
       if (!sane(fits[h])) {
         // ... then it starts again from the whole region's cylinder.
         std::vector<RayPoint> rays;
@@ -1374,8 +1381,8 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
           rho - alongRayHitRange(image.p_FS, ray / rho, cyl.axis_point_F, axis, cyl.radius_m);
       cyl_sq += res * res;
     }
-    const double ref2 = std::max(fit.rms_m * fit.rms_m, fit_sigma * fit_sigma);
-    decision.gain = static_cast<double>(n) * (cyl_sq / static_cast<double>(n) - ref2) / ref2;
+    decision.gain =
+        gainOverRival(n, std::sqrt(cyl_sq / static_cast<double>(n)), fit.rms_m, fit_sigma);
     if (!(decision.gain >= params.min_gain)) {
       decision.reason = "the cylinder explains it as well: gain " + format(decision.gain) + " < " +
                         format(params.min_gain);
