@@ -42,6 +42,7 @@ struct ModelOptions {
   bool no_cones = false;
   bool region_split = false;
   bool merge_backoff = false;
+  bool strip_joins = false;
   bool plane_along_rays = false;
   bool corner_along_rays = false;
   bool trimmed_refit = false;  ///< accepted, the default
@@ -93,6 +94,7 @@ void runModel(const ModelOptions& o) {
   params.extraction.cone.enabled = !o.no_cones;
   params.region_split.enabled = o.region_split;
   params.merge_backoff.enabled = o.merge_backoff;
+  params.strip_joins.enabled = o.strip_joins;
   params.extraction.plane_residuals_along_rays = o.plane_along_rays;
   params.extraction.corner_residuals_along_rays = o.corner_along_rays;
   ARTISAN_THROW_UNLESS(!(o.trimmed_refit && o.no_trimmed_refit),
@@ -230,6 +232,12 @@ void runModel(const ModelOptions& o) {
                                     {"remainder_points", s.remainder_points},
                                     {"radius_m", s.radius_m}});
     }
+    for (const auto& s : result.strip_joins) {
+      j["strip_joins"].push_back({{"region", s.region},
+                                  {"absorbed", s.absorbed},
+                                  {"points", s.points},
+                                  {"error_increase_sigma2", s.error_increase_sigma2}});
+    }
     for (const auto& m : result.split_cylinder_merges) {
       j["split_cylinder_merges"].push_back({{"id", m.kept_id}, {"pieces", m.absorbed_ids}});
     }
@@ -329,6 +337,17 @@ void runModel(const ModelOptions& o) {
         "left\n",
         s.region, s.cylinder_points, s.radius_m, s.new_region, s.remainder_points);
   }
+  for (const auto& s : result.strip_joins) {
+    std::string absorbed, et;
+    for (std::size_t k = 0; k < s.absorbed.size(); ++k) {
+      absorbed += (k == 0 ? "" : " + ") + std::to_string(s.absorbed[k]);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%s%.1f", k == 0 ? "" : ", ", s.error_increase_sigma2[k]);
+      et += buf;
+    }
+    std::printf("region %d: strips of one pipe joined (regions %s; %zu points; E_T %s sigma^2)\n",
+                s.region, absorbed.c_str(), s.points, et.c_str());
+  }
   for (const auto& m : result.split_cylinder_merges) {
     std::string pieces;
     for (const std::string& id : m.absorbed_ids) pieces += (pieces.empty() ? "" : " + ") + id;
@@ -418,6 +437,10 @@ void addModelCommand(CLI::App& app) {
                 "Undo the quadric merges of the regions whose cylinder was rejected (a tee's two "
                 "pipes, a pipe and its post joined), try the parts again alone and in pairs; "
                 "more pipes found, and more false cylinders (README)");
+  cmd->add_flag("--strip-joins", options->strip_joins,
+                "Try adjacent regions that the planar stage cut out of one thin pipe (strips a "
+                "pixel or two thick, each a plane) as one cylinder; more pipes found, and more "
+                "false cylinders and tori (README)");
   cmd->add_flag("--region-split", options->region_split,
                 "Search the regions whose cylinder was rejected for a cylinder to split off (a "
                 "pipe merged with its support post or its tee's branch; RANSAC over oriented "

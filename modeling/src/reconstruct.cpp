@@ -84,22 +84,6 @@ std::array<std::uint8_t, 3> labelColour(int label) {
           static_cast<std::uint8_t>(64 + (h >> 8) % 192)};
 }
 
-/// A primitive of a curved kind (not a plane, not an unclassified quadric).
-bool curved(const Primitive& p) {
-  return !std::holds_alternative<PlanePrimitive>(p.shape) &&
-         !std::holds_alternative<QuadricPrimitive>(p.shape);
-}
-
-/// Per quadric region (n_regions of them), whether `extraction` made a curved primitive of it.
-std::vector<char> curvedRegions(const Extraction& extraction, std::size_t n_regions) {
-  std::vector<char> out(n_regions, 0);
-  for (const Primitive& p : extraction.primitives) {
-    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && curved(p))
-      out[static_cast<std::size_t>(p.region)] = 1;
-  }
-  return out;
-}
-
 /// The quadric regions whose cylinder `extraction` rejected and that a back-off or a split can
 /// search: enough points, some curvature, no curved primitive.
 std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size_t n_regions,
@@ -115,53 +99,6 @@ std::vector<int> rejectedCylinderRegions(const Extraction& extraction, std::size
     if (std::find(out.begin(), out.end(), r.region) == out.end()) out.push_back(r.region);
   }
   return out;
-}
-
-/// Moves quadric region `from`'s patches and pixels into region `into` (left curved: no longer
-/// `flat`); `from` is left empty.
-void joinRegions(QuadricSegmentation& seg, int into, int from) {
-  QuadricRegion& a = seg.regions[static_cast<std::size_t>(into)];
-  QuadricRegion& b = seg.regions[static_cast<std::size_t>(from)];
-  for (const int k : b.planar_regions) seg.region_of_planar[static_cast<std::size_t>(k)] = into;
-  a.planar_regions.insert(a.planar_regions.end(), b.planar_regions.begin(), b.planar_regions.end());
-  a.count += b.count;
-  a.flat = false;
-  b = QuadricRegion{};
-  for (int& l : seg.labels) {
-    if (l == from) l = into;
-  }
-}
-
-/// extractPrimitives on the regions flagged in `focus` and their mesh neighbours only (the
-/// fillet test looks at the planes beside a cylinder), the rest of the image unlabelled: the
-/// flagged regions come out as a whole-image extraction makes them (primitive ids aside), at a
-/// fraction of its cost.
-Extraction extractAmong(const GridMesh& mesh, const QuadricSegmentation& seg,
-                        const std::vector<char>& focus, const ExtractionParams& params,
-                        const RangeImage& averaged, double sigma_m) {
-  std::vector<char> context = focus;
-  context.resize(seg.regions.size(), 0);
-  for (std::size_t i = 0; i < mesh.size(); ++i) {
-    const int l = seg.labels[i];
-    if (l < 0 || focus.size() <= static_cast<std::size_t>(l) ||
-        focus[static_cast<std::size_t>(l)] == 0)
-      continue;
-    const int row = static_cast<int>(i) / mesh.width;
-    const int col = static_cast<int>(i) % mesh.width;
-    for (int k = 0; k < 8; ++k) {
-      if (!mesh.linked(i, k)) continue;
-      const int n = seg.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
-      if (n >= 0) context[static_cast<std::size_t>(n)] = 1;
-    }
-  }
-  QuadricSegmentation probe;
-  probe.regions = seg.regions;
-  probe.labels.resize(seg.labels.size());
-  for (std::size_t i = 0; i < seg.labels.size(); ++i) {
-    const int l = seg.labels[i];
-    probe.labels[i] = l >= 0 && context[static_cast<std::size_t>(l)] != 0 ? l : -1;
-  }
-  return extractPrimitives(mesh, probe, params, &averaged, sigma_m);
 }
 
 /// MergeBackoffParams: undoes merges of rejected regions on a trial copy of `quadric`, depth
@@ -266,7 +203,7 @@ std::vector<MergeBackoff> backOffRejectedMerges(
       if (probes++ >= bp.max_regroup_probes) break;
       // The union, judged as extraction would judge it.
       QuadricSegmentation probe = trial;
-      joinRegions(probe, a, b);
+      joinQuadricRegions(probe, a, b);
       std::vector<char> focus(probe.regions.size(), 0);
       focus[static_cast<std::size_t>(a)] = 1;
       const Extraction e = extractAmong(mesh, probe, focus, params.extraction, averaged, sigma_m);
@@ -294,7 +231,7 @@ std::vector<MergeBackoff> backOffRejectedMerges(
   for (std::size_t r = n_original; r < trial.regions.size(); ++r) {
     const int o = origin[r];
     if (success[static_cast<std::size_t>(groupOf(o))] != 0) continue;
-    joinRegions(trial, o, static_cast<int>(r));
+    joinQuadricRegions(trial, o, static_cast<int>(r));
   }
   for (std::size_t o = 0; o < n_original; ++o) {  // the restored regions' own flatness
     if (success[static_cast<std::size_t>(groupOf(static_cast<int>(o)))] == 0)
@@ -417,6 +354,16 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
     }
     out.quadric_regions = quadric.regions.size();
     out.timings.push_back(clock.lap("region split"));
+  }
+  if (params.strip_joins.enabled) {
+    out.strip_joins =
+        joinStripsIntoCylinders(out.mesh, planar, quadric, extraction, averaged, out.sigma_m,
+                                params.quadric, params.extraction, params.strip_joins);
+    if (!out.strip_joins.empty()) {
+      extraction = extractPrimitives(out.mesh, quadric, params.extraction, &averaged, out.sigma_m);
+    }
+    out.timings.push_back(clock.lap("strip joins"));
+    throwIfCancelled("modeling (after strip joins)");
   }
   out.primitives = std::move(extraction.primitives);
   findBoxes(out.primitives, out.mesh, quadric.labels, params.boxes);

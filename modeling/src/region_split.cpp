@@ -3,10 +3,16 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <unordered_map>
+#include <utility>
+#include <variant>
 
 #include "artisan/common/error.h"
 #include "small_util.h"
@@ -361,6 +367,312 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
   const QuadricRegion& kept_region = quadrics.regions[static_cast<std::size_t>(region)];
   return MergeBackoff{region, new_label, kept_region.count, quadrics.regions.back().count,
                       best_drop};
+}
+
+bool isCurved(const Primitive& p) {
+  return !std::holds_alternative<PlanePrimitive>(p.shape) &&
+         !std::holds_alternative<QuadricPrimitive>(p.shape);
+}
+
+std::vector<char> curvedRegions(const Extraction& extraction, std::size_t n_regions) {
+  std::vector<char> out(n_regions, 0);
+  for (const Primitive& p : extraction.primitives) {
+    if (p.region >= 0 && static_cast<std::size_t>(p.region) < n_regions && isCurved(p))
+      out[static_cast<std::size_t>(p.region)] = 1;
+  }
+  return out;
+}
+
+void joinQuadricRegions(QuadricSegmentation& seg, int into, int from) {
+  QuadricRegion& a = seg.regions[static_cast<std::size_t>(into)];
+  QuadricRegion& b = seg.regions[static_cast<std::size_t>(from)];
+  for (const int k : b.planar_regions) seg.region_of_planar[static_cast<std::size_t>(k)] = into;
+  a.planar_regions.insert(a.planar_regions.end(), b.planar_regions.begin(), b.planar_regions.end());
+  a.count += b.count;
+  a.flat = false;
+  b = QuadricRegion{};
+  for (int& l : seg.labels) {
+    if (l == from) l = into;
+  }
+}
+
+Extraction extractAmong(const GridMesh& mesh, const QuadricSegmentation& seg,
+                        const std::vector<char>& focus, const ExtractionParams& params,
+                        const RangeImage& averaged, double sigma_m, bool flat_context_only) {
+  std::vector<char> context = focus;
+  context.resize(seg.regions.size(), 0);
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int l = seg.labels[i];
+    if (l < 0 || focus.size() <= static_cast<std::size_t>(l) ||
+        focus[static_cast<std::size_t>(l)] == 0)
+      continue;
+    const int row = static_cast<int>(i) / mesh.width;
+    const int col = static_cast<int>(i) % mesh.width;
+    for (int k = 0; k < 8; ++k) {
+      if (!mesh.linked(i, k)) continue;
+      const int n = seg.labels[mesh.index(row + kMeshDr[k], col + kMeshDc[k])];
+      if (n >= 0 && (!flat_context_only || seg.regions[static_cast<std::size_t>(n)].flat))
+        context[static_cast<std::size_t>(n)] = 1;
+    }
+  }
+  QuadricSegmentation probe;
+  probe.regions = seg.regions;
+  probe.labels.resize(seg.labels.size());
+  for (std::size_t i = 0; i < seg.labels.size(); ++i) {
+    const int l = seg.labels[i];
+    probe.labels[i] = l >= 0 && context[static_cast<std::size_t>(l)] != 0 ? l : -1;
+  }
+  return extractPrimitives(mesh, probe, params, &averaged, sigma_m);
+}
+
+namespace {
+
+/// The noise variance the joins are judged by, m^2, over the pixels of regions `members`: the
+/// frames' own spread where the image has it for most of them (the median of
+/// RangeImage::temporal_var_m2 over its chi^2_d median, d = returns - 1, as extraction's
+/// temporal noise reference), else the median of the pixels' range noise (sigma_px, else
+/// sigma_m). The frames' spread is the one that holds the noise a least-squares plane of a
+/// 2-D patch leaves (chi^2 = n - 3): the spatial estimate holds curvature and edges too.
+double noiseVariance(const RangeImage& averaged, double sigma_m, const std::vector<int>& original,
+                     const std::vector<int>& members) {
+  std::vector<float> temporal, spatial;
+  std::vector<std::uint8_t> returns;
+  const bool has_temporal = averaged.temporal_var_m2.size() == original.size() &&
+                            averaged.frame_count.size() == original.size();
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    if (std::find(members.begin(), members.end(), original[i]) == members.end() ||
+        !averaged.valid(i))
+      continue;
+    const bool own = !averaged.sigma_px.empty() && std::isfinite(averaged.sigma_px[i]) &&
+                     averaged.sigma_px[i] > 0;
+    const double sigma = own ? static_cast<double>(averaged.sigma_px[i]) : sigma_m;
+    spatial.push_back(static_cast<float>(sigma * sigma));
+    if (has_temporal && std::isfinite(averaged.temporal_var_m2[i]) &&
+        averaged.frame_count[i] >= 3) {
+      temporal.push_back(averaged.temporal_var_m2[i]);
+      returns.push_back(averaged.frame_count[i]);
+    }
+  }
+  const auto median = [](auto& v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return static_cast<double>(*mid);
+  };
+  if (temporal.size() >= 10 && 2 * temporal.size() >= spatial.size()) {
+    const double d = median(returns) - 1.0;
+    return median(temporal) / std::pow(1.0 - 2.0 / (9.0 * d), 3.0);
+  }
+  return spatial.empty() ? sigma_m * sigma_m : median(spatial);
+}
+
+/// Chi^2 of the points of regions `members` (labels `original`) from a cylinder (orthogonal
+/// distance to its surface) and from each region's own least-squares plane, at noise variance
+/// `sigma2_m2`. A plane's chi^2 is taken as at least its n - 3 degrees of freedom: a strip one
+/// pixel thick is a line, which a plane through it and the rays fits exactly, noise and all.
+struct StripChi2 {
+  double cylinder = 0.0;
+  double planes = 0.0;
+};
+
+StripChi2 stripChi2(const RangeImage& averaged, double sigma2_m2, const std::vector<int>& original,
+                    const std::vector<int>& members, const CylinderPrimitive& cylinder) {
+  StripChi2 out;
+  std::vector<PlaneMoments> planes(members.size());
+  const Eigen::Vector3d& u = cylinder.axis_direction_F;
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    const auto it = std::find(members.begin(), members.end(), original[i]);
+    if (it == members.end() || !averaged.valid(i)) continue;
+    const Eigen::Vector3d p = averaged.point_F(i);
+    const Eigen::Vector3d d = p - cylinder.axis_point_F;
+    const double e = (d - d.dot(u) * u).norm() - cylinder.radius_m;
+    out.cylinder += e * e / sigma2_m2;
+    planes[static_cast<std::size_t>(it - members.begin())].add(p);
+  }
+  for (const PlaneMoments& m : planes) out.planes += std::max(m.fitError() / sigma2_m2, m.w - 3.0);
+  return out;
+}
+
+}  // namespace
+
+std::vector<StripJoin> joinStripsIntoCylinders(
+    const GridMesh& mesh, const PlanarSegmentation& planar, QuadricSegmentation& quadrics,
+    const Extraction& extraction, const RangeImage& averaged, double sigma_m,
+    const QuadricSegmentationParams& quadric_params, const ExtractionParams& extraction_params,
+    const StripJoinParams& params) {
+  ARTISAN_THROW_UNLESS(params.min_strip_points >= 3,
+                       "strip joins: min_strip_points must be >= 3, got ", params.min_strip_points);
+  ARTISAN_THROW_UNLESS(params.min_boundary_edges >= 1,
+                       "strip joins: min_boundary_edges must be >= 1, got ",
+                       params.min_boundary_edges);
+  ARTISAN_THROW_UNLESS(params.max_probes >= 0, "strip joins: max_probes must be >= 0, got ",
+                       params.max_probes);
+  ARTISAN_THROW_UNLESS(params.max_error_increase_sigma2 > 0.0,
+                       "strip joins: max_error_increase_sigma2 must be > 0, got ",
+                       params.max_error_increase_sigma2);
+  ARTISAN_THROW_UNLESS(
+      quadrics.labels.size() == mesh.size() && averaged.range_m.size() == mesh.size(),
+      "strip joins: labels (", quadrics.labels.size(), ") or image (", averaged.range_m.size(),
+      ") do not match the mesh (", mesh.size(), ")");
+  std::vector<StripJoin> out;
+  if (!params.enabled || params.max_probes == 0) return out;
+  const std::size_t n_regions = quadrics.regions.size();
+  const std::vector<char> curved = curvedRegions(extraction, n_regions);
+  std::vector<char> part(n_regions, 0);
+  for (std::size_t r = 0; r < n_regions; ++r)
+    part[r] = curved[r] == 0 && quadrics.regions[r].count >= params.min_strip_points;
+  const std::vector<int> original = quadrics.labels;
+
+  // Shared boundaries between candidates, with the continuity votes of the edges whose two
+  // one-sided normals are defined.
+  struct Shared {
+    std::size_t edges = 0;
+    std::size_t defined = 0;
+    std::size_t continuous = 0;
+  };
+  std::map<std::pair<int, int>, Shared> shared;
+  const double cos_max = std::cos(quadric_params.max_boundary_normal_angle_rad);
+  for (std::size_t i = 0; i < mesh.size(); ++i) {
+    const int li = original[i];
+    if (li < 0 || part[static_cast<std::size_t>(li)] == 0) continue;
+    const int row = static_cast<int>(i) / mesh.width;
+    const int col = static_cast<int>(i) % mesh.width;
+    for (int k = 0; k < 4; ++k) {
+      if (!mesh.linked(i, k)) continue;
+      const std::size_t j = mesh.index(row + kMeshDr[k], col + kMeshDc[k]);
+      const int lj = original[j];
+      if (lj < 0 || lj == li || part[static_cast<std::size_t>(lj)] == 0) continue;
+      Shared& s = shared[{std::min(li, lj), std::max(li, lj)}];
+      ++s.edges;
+      const Eigen::Vector3d ni = oneSidedNormal(mesh, original, i, quadric_params.normal_window_px);
+      const Eigen::Vector3d nj = oneSidedNormal(mesh, original, j, quadric_params.normal_window_px);
+      if (!ni.allFinite() || !nj.allFinite()) continue;
+      ++s.defined;
+      if (std::abs(ni.dot(nj)) >= cos_max) ++s.continuous;
+    }
+  }
+  const auto noCrease = [](const Shared& s) { return 2 * s.continuous >= s.defined; };
+  // The case this stage is for: the quadric stage could not judge the boundary (at least half
+  // of its edges have an undefined one-sided normal on one side). Where it could, its merge
+  // had the pair's union to judge already.
+  const auto unjudged = [](const Shared& s) { return 2 * s.defined <= s.edges; };
+
+  int probes = 0;
+  double sigma2 = 0.0;  // the pair's noise variance, kept while its union grows
+  // Joins b into a on a copy, extracts the union; the cylinder it makes and its E_T against
+  // the strips' planes (the survivor's members so far count as its cylinder's).
+  struct Joined {
+    QuadricSegmentation seg;
+    double et = 0.0;
+    double union_chi2 = 0.0;  ///< the union's cylinder over the members and b
+  };
+  const auto tryJoin = [&](int a, int b, const std::vector<int>& members, double chi2_a,
+                           bool gated) -> std::optional<Joined> {
+    ++probes;
+    QuadricSegmentation probe = quadrics;
+    joinQuadricRegions(probe, a, b);
+    std::vector<char> focus(probe.regions.size(), 0);
+    focus[static_cast<std::size_t>(a)] = 1;
+    const Extraction e =
+        extractAmong(mesh, probe, focus, extraction_params, averaged, sigma_m, true);
+    for (const Primitive& p : e.primitives) {
+      if (p.region != a) continue;
+      const auto* cylinder = std::get_if<CylinderPrimitive>(&p.shape);
+      if (cylinder == nullptr) return std::nullopt;
+      std::vector<int> all = members;
+      all.push_back(b);
+      const double union_chi2 = stripChi2(averaged, sigma2, original, all, *cylinder).cylinder;
+      const double plane_b = stripChi2(averaged, sigma2, original, {b}, *cylinder).planes;
+      const double et = union_chi2 - chi2_a - plane_b;
+      if (gated && !(et <= params.max_error_increase_sigma2)) return std::nullopt;
+      return Joined{std::move(probe), et, union_chi2};
+    }
+    return std::nullopt;
+  };
+
+  std::vector<std::pair<double, std::pair<int, int>>> pairs;
+  for (const auto& [key, s] : shared) {
+    if (s.edges < params.min_boundary_edges || !noCrease(s)) continue;
+    if (!unjudged(s)) continue;
+    // A flat union has no curvature to find (two pieces of one plane).
+    std::vector<int> patches = quadrics.regions[static_cast<std::size_t>(key.first)].planar_regions;
+    const auto& more = quadrics.regions[static_cast<std::size_t>(key.second)].planar_regions;
+    patches.insert(patches.end(), more.begin(), more.end());
+    if (isFlatPatchSet(mesh, planar, patches, quadric_params)) continue;
+    const std::size_t larger =
+        std::max(quadrics.regions[static_cast<std::size_t>(key.first)].count,
+                 quadrics.regions[static_cast<std::size_t>(key.second)].count);
+    pairs.push_back({static_cast<double>(s.edges) / static_cast<double>(larger), key});
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const auto& x, const auto& y) {
+    return x.first > y.first || (x.first == y.first && x.second < y.second);
+  });
+  for (const auto& [score, key] : pairs) {
+    const auto [a, b] = key;
+    if (part[static_cast<std::size_t>(a)] == 0 || part[static_cast<std::size_t>(b)] == 0) continue;
+    if (probes >= params.max_probes) break;
+    // The pair: chi^2 of a's own plane (a's plane is the rival, not a cylinder yet).
+    std::vector<int> members{a};
+    sigma2 = noiseVariance(averaged, sigma_m, original, {a, b});
+    const double plane_a =
+        stripChi2(averaged, sigma2, original, members, CylinderPrimitive{}).planes;
+    auto joined = tryJoin(a, b, members, plane_a, true);
+    if (!joined) continue;
+    quadrics = std::move(joined->seg);
+    part[static_cast<std::size_t>(a)] = 0;
+    part[static_cast<std::size_t>(b)] = 0;
+    members.push_back(b);
+    double chi2_a = joined->union_chi2;
+    StripJoin join;
+    join.region = a;
+    join.absorbed.push_back(b);
+    join.error_increase_sigma2.push_back(joined->et);
+    // Growth: the neighbouring strip with the largest share of its boundary on the union
+    // first; a's cylinder (its chi^2 over the members) is now the rival of a + c.
+    while (probes < params.max_probes) {
+      std::vector<std::pair<double, int>> order;
+      std::map<int, Shared> next;
+      for (const auto& [k2, s] : shared) {
+        const bool first_in = std::find(members.begin(), members.end(), k2.first) != members.end();
+        const bool second_in =
+            std::find(members.begin(), members.end(), k2.second) != members.end();
+        if (first_in == second_in) continue;
+        const int c = first_in ? k2.second : k2.first;
+        if (part[static_cast<std::size_t>(c)] == 0) continue;
+        Shared& t = next[c];
+        t.edges += s.edges;
+        t.defined += s.defined;
+        t.continuous += s.continuous;
+      }
+      for (const auto& [c, s] : next) {
+        if (s.edges < params.min_boundary_edges || !noCrease(s)) continue;
+        order.push_back(
+            {static_cast<double>(s.edges) /
+                 static_cast<double>(quadrics.regions[static_cast<std::size_t>(c)].count),
+             c});
+      }
+      std::sort(order.begin(), order.end(), [](const auto& x, const auto& y) {
+        return x.first > y.first || (x.first == y.first && x.second < y.second);
+      });
+      bool grew = false;
+      for (const auto& [share, c] : order) {
+        if (probes >= params.max_probes) break;
+        auto grown = tryJoin(a, c, members, chi2_a, false);
+        if (!grown) continue;
+        quadrics = std::move(grown->seg);
+        chi2_a = grown->union_chi2;
+        part[static_cast<std::size_t>(c)] = 0;
+        members.push_back(c);
+        join.absorbed.push_back(c);
+        join.error_increase_sigma2.push_back(grown->et);
+        grew = true;
+        break;
+      }
+      if (!grew) break;
+    }
+    join.points = quadrics.regions[static_cast<std::size_t>(a)].count;
+    out.push_back(std::move(join));
+  }
+  return out;
 }
 
 }  // namespace artisan::modeling

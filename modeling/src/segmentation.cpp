@@ -731,9 +731,6 @@ PlanarSegmentation segmentPlanes(const GridMesh& mesh, const PlanarSegmentationP
   return out;
 }
 
-namespace {
-
-/// Normal at pixel i fitted to the points of its own planar region within the window.
 Eigen::Vector3d oneSidedNormal(const GridMesh& mesh, const std::vector<int>& labels, std::size_t i,
                                int radius) {
   const int w = mesh.width;
@@ -759,6 +756,8 @@ Eigen::Vector3d oneSidedNormal(const GridMesh& mesh, const std::vector<int>& lab
   if (eig.eigenvalues()(1) <= 1e-9 * eig.eigenvalues()(2)) return {nan, nan, nan};
   return eig.eigenvectors().col(0).normalized();
 }
+
+namespace {
 
 struct Boundary {
   std::size_t edges = 0;

@@ -50,6 +50,11 @@ struct ReconstructionParams {
   /// off and extracted again (region_split.h): a pipe merged with its support post or the
   /// branch of its tee.
   RegionSplitParams region_split;
+  /// Adjacent regions that are no curved primitive, tried pairwise as one region and joined
+  /// where a cylinder explains the union as well as their own planes explain each
+  /// (region_split.h, StripJoinParams): a pipe a few pixels across cut lengthwise into strips.
+  /// Off by default.
+  StripJoinParams strip_joins;
   /// One object split into several cylinders (a tank behind a pipe, a pipe behind a support)
   /// is merged into one before the support refinement refits it (mergeSplitCylinders), and
   /// again after it: pieces whose first fits differed can converge on the same object.
@@ -108,6 +113,7 @@ struct ModelResult {
   std::size_t merge_backoff_joins = 0;
   /// The regions split by the consensus cylinder search (empty when none or disabled).
   std::vector<RegionSplit> region_splits;
+  std::vector<StripJoin> strip_joins;  ///< quadric labels before the final extraction
   /// The cylinders merged from pieces of one object (empty when none or disabled).
   std::vector<SplitCylinderMerge> split_cylinder_merges;
   /// The planes merged from pieces of one surface (empty when none or disabled).

@@ -19,6 +19,7 @@
 
 #include "artisan/modeling/extraction.h"
 #include "artisan/modeling/mesh.h"
+#include "artisan/modeling/range_image.h"
 #include "artisan/modeling/segmentation.h"
 
 namespace artisan::modeling {
@@ -136,5 +137,94 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
                                                   QuadricSegmentation& quadrics, int region,
                                                   std::size_t min_part_points,
                                                   const QuadricSegmentationParams& params);
+
+/// Beyond the paper: a pipe a few pixels across cut lengthwise into strips. The planar stage
+/// grows facets along a pipe's axis, each as flat as the noise allows, and on a pipe 3-6 pixels
+/// across they are strips one or two pixels thick. A strip one pixel thick is a line of points,
+/// which a plane through it (and the rays) fits exactly; its one-sided normals are undefined
+/// (oneSidedNormal), the quadric stage's continuity test cannot pass, and extraction makes each
+/// strip a plane: a 3" pipe seen from 10 m comes out as three planes. This stage tries pairs of
+/// adjacent regions that are no curved primitive as one region, and joins a pair when
+///   - the quadric stage could not judge their boundary: at least half of its mesh edges have
+///     an undefined one-sided normal on one side (where it could, its merge had the union to
+///     judge), and of the edges where both are defined at least half are continuous (no
+///     crease, the quadric stage's test);
+///   - their union is not flat (isFlatPatchSet);
+///   - extraction, with all its tests, makes a cylinder of the union (the neighbours it sees
+///     are the flat ones, what its fillet test needs); and
+///   - the cylinder explains the union nearly as well as each strip's own plane explains the
+///     strip: E_T = chi^2(cylinder, a + b) - chi^2(plane, a) - chi^2(plane, b) is at most
+///     max_error_increase_sigma2, at the pair's noise (noiseVariance in region_split.cpp: the
+///     frames' own spread where the image has it). A plane's chi^2 counts as at least its
+///     n - 3 degrees of freedom: a line's plane fits its noise exactly. The cylinder has one
+///     parameter fewer than the two planes; two planes meeting at a crease, or a flat strip
+///     beside a curved one, leave the cylinder a systematic error over every point.
+/// Pairs go in order of their shared boundary's share of the larger region (the strips of a
+/// pipe share their whole length). A joined union then grows over its other neighbouring
+/// strips, one at a time, while extraction still makes a cylinder of it and the boundary shows
+/// no crease; each step's E_T (the union's new cylinder against its old one plus the strip's
+/// plane) is reported, not tested: a cylinder on two strips of a pipe four pixels across is
+/// loose (r 0.164 m for a 0.076 m pipe on IODOX `west`), and its chi^2 is no fair rival.
+struct StripJoinParams {
+  /// Off by default (`artisan model --strip-joins`). Measured on the 45 scans of
+  /// docs/accuracy.md section 13: measurable pipes found 145 -> 149, false cylinders 6 -> 7,
+  /// false tori 1 -> 2; and on tests/e2e/bend.yaml seed 3 a bend in three regions becomes two
+  /// tori of one elbow (the joined strips' and the third's), which the default must not.
+  bool enabled = false;
+  /// Regions with fewer points take no part (QuadricSegmentationParams::min_patch_points, the
+  /// quadric graph's). >= 3.
+  std::size_t min_strip_points = 12;
+  /// At least this many mesh edges on the shared boundary. Default 3
+  /// (QuadricSegmentationParams::min_boundary_edges). >= 1.
+  std::size_t min_boundary_edges = 3;
+  /// Extractions tried at most (pairs and growth steps), each a cylinder fit on a union: about
+  /// 40 ms on IODOX. Default 16: on the 45 scans of docs/accuracy.md section 13 the pairs that
+  /// were joined came at probes 1-10. >= 0.
+  int max_probes = 16;
+  /// The largest E_T of a pair, chi^2 units. Default 16, the planar stage's merge threshold
+  /// (PlanarSegmentationParams::merge_threshold_sigma2). > 0.
+  double max_error_increase_sigma2 = 16.0;
+  /// One-sided normals' window half-width and the continuity angle are the quadric stage's
+  /// (QuadricSegmentationParams::normal_window_px, max_boundary_normal_angle_rad).
+};
+
+/// One kept union: quadric region `region` (the survivor) absorbed `absorbed`, in order.
+struct StripJoin {
+  int region = -1;
+  std::vector<int> absorbed;
+  std::size_t points = 0;  ///< the union's
+  /// E_T of each join, chi^2 units (the first: both strips; then each growth step).
+  std::vector<double> error_increase_sigma2;
+};
+
+/// StripJoinParams. `extraction` is the current extraction of `quadrics` (made from `planar`;
+/// a pair whose union is flat, isFlatPatchSet, is not tried), `averaged` the
+/// unsmoothed averaged image (its sigma_px, else sigma_m, weighs the points). Joined regions are
+/// left empty in `quadrics` (their labels moved to the survivor); the caller extracts again.
+/// Throws artisan::Error on out-of-range parameters or labels that do not match the mesh.
+std::vector<StripJoin> joinStripsIntoCylinders(
+    const GridMesh& mesh, const PlanarSegmentation& planar, QuadricSegmentation& quadrics,
+    const Extraction& extraction, const RangeImage& averaged, double sigma_m,
+    const QuadricSegmentationParams& quadric_params, const ExtractionParams& extraction_params,
+    const StripJoinParams& params);
+
+/// A primitive of a curved kind (not a plane, not an unclassified quadric).
+bool isCurved(const Primitive& p);
+
+/// Per quadric region (n_regions of them), whether `extraction` made a curved primitive of it.
+std::vector<char> curvedRegions(const Extraction& extraction, std::size_t n_regions);
+
+/// Moves quadric region `from`'s patches and pixels into region `into` (left curved: no longer
+/// `flat`); `from` is left empty.
+void joinQuadricRegions(QuadricSegmentation& seg, int into, int from);
+
+/// extractPrimitives on the regions flagged in `focus` and their mesh neighbours only (the
+/// fillet test looks at the planes beside a cylinder), the rest of the image unlabelled: the
+/// flagged regions come out as a whole-image extraction makes them (primitive ids aside), at a
+/// fraction of its cost. `flat_context_only`: of the neighbours only the flat ones (plane
+/// candidates, what the fillet test needs), which spares their cylinder fits.
+Extraction extractAmong(const GridMesh& mesh, const QuadricSegmentation& seg,
+                        const std::vector<char>& focus, const ExtractionParams& params,
+                        const RangeImage& averaged, double sigma_m, bool flat_context_only = false);
 
 }  // namespace artisan::modeling

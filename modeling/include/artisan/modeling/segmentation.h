@@ -126,4 +126,11 @@ QuadricSegmentation segmentQuadrics(const GridMesh& mesh, const PlanarSegmentati
 bool isFlatPatchSet(const GridMesh& mesh, const PlanarSegmentation& planar,
                     const std::vector<int>& patches, const QuadricSegmentationParams& params);
 
+/// The normal at mesh vertex i fitted to the points within `radius_px` rows and columns of it
+/// that carry its own label in `labels` (one entry per vertex): the one-sided normal of the
+/// quadric stage's boundary test. NaN where those points are fewer than 4 or (nearly) on a
+/// line: a region one pixel thick there has no normal of its own.
+Eigen::Vector3d oneSidedNormal(const GridMesh& mesh, const std::vector<int>& labels, std::size_t i,
+                               int radius_px);
+
 }  // namespace artisan::modeling
