@@ -259,6 +259,11 @@ void runModel(const ModelOptions& o) {
                                {"reason", r.reason},
                                {"points", r.point_count}});
     }
+    for (const auto& m : result.torus_merges) {
+      j["torus_merges"].push_back({{"kept", m.kept_id},
+                                   {"absorbed", m.absorbed_id},
+                                   {"error_increase_sigma2", m.error_increase_sigma2}});
+    }
     for (const auto& d : result.bent_cylinders) {
       j["bent_cylinders"].push_back({{"cylinder", d.cylinder_id},
                                      {"torus", d.torus_id},
@@ -375,6 +380,10 @@ void runModel(const ModelOptions& o) {
         "%s: a bend, not a pipe (its halves' axes %.0f deg apart); replaced by %s (gain %.0f)\n",
         d.cylinder_id.c_str(), d.halves_angle_rad * 180.0 / std::numbers::pi, d.torus_id.c_str(),
         d.gain);
+  }
+  for (const auto& m : result.torus_merges) {
+    std::printf("%s: the same elbow as %s, merged into it (chi^2 rise %.1f)\n",
+                m.absorbed_id.c_str(), m.kept_id.c_str(), m.error_increase_sigma2);
   }
   for (const auto& m : result.coplanar_plane_merges) {
     std::string pieces;

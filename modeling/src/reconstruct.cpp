@@ -409,6 +409,17 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   if (params.torus.enabled) {
     out.bent_cylinders =
         replaceBentCylinders(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
+    out.torus_merges =
+        mergeDuplicateTori(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
+    for (const TorusMerge& m : out.torus_merges) {
+      int kept_region = -1;
+      for (const Primitive& p : out.primitives) {
+        if (p.id == m.kept_id) kept_region = p.region;
+      }
+      for (int& l : quadric.labels) {
+        if (l == m.absorbed_region) l = kept_region;
+      }
+    }
     out.torus_decisions =
         findTorusSegments(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
     for (const TorusDecision& d : out.torus_decisions) out.torus_segments += d.ok ? 1 : 0;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
@@ -1402,6 +1403,111 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
     decisions.push_back(decision);
   }
   return decisions;
+}
+
+std::vector<TorusMerge> mergeDuplicateTori(std::vector<Primitive>& primitives,
+                                           const RangeImage& image, double sigma_m,
+                                           const std::vector<int>& labels,
+                                           const TorusParams& params) {
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
+                       "mergeDuplicateTori: sigma_m must be > 0, got ", sigma_m);
+  ARTISAN_THROW_UNLESS(labels.size() == image.size(), "mergeDuplicateTori: ", labels.size(),
+                       " labels for an image of ", image.size(), " pixels");
+  validate(params);
+  ARTISAN_THROW_UNLESS(params.max_duplicate_error_sigma2 > 0,
+                       "torus: max_duplicate_error_sigma2 must be > 0, got ",
+                       params.max_duplicate_error_sigma2);
+  std::vector<TorusMerge> merges;
+  if (!params.enabled) return merges;
+  std::map<int, std::size_t> torus_of_region;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (std::holds_alternative<TorusSegmentPrimitive>(primitives[j].shape) &&
+        primitives[j].region >= 0)
+      torus_of_region[primitives[j].region] = j;
+  }
+  if (torus_of_region.size() < 2) return merges;
+  std::map<int, std::vector<std::size_t>> pixels_of;  // region -> valid pixels
+  std::set<std::pair<int, int>> touching;
+  const int w = image.width;
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    const int l = labels[i];
+    if (torus_of_region.count(l) == 0) continue;
+    if (std::isfinite(image.range_m[i]) && image.ray_F[i].allFinite()) pixels_of[l].push_back(i);
+    const int col = static_cast<int>(i % static_cast<std::size_t>(w));
+    for (const std::size_t j : {i + 1, i + static_cast<std::size_t>(w)}) {
+      if (j >= image.size() || (j == i + 1 && col + 1 >= w)) continue;
+      const int m = labels[j];
+      if (m != l && torus_of_region.count(m) != 0)
+        touching.insert({std::min(l, m), std::max(l, m)});
+    }
+  }
+  std::vector<char> removed(primitives.size(), 0);
+  for (const auto& [ra, rb] : touching) {
+    const std::size_t ja = torus_of_region[ra], jb = torus_of_region[rb];
+    if (removed[ja] != 0 || removed[jb] != 0) continue;
+    const auto& pa = pixels_of[ra];
+    const auto& pb = pixels_of[rb];
+    // The torus of more pixels is the seed and the survivor.
+    const bool a_first = pa.size() >= pb.size();
+    const std::size_t keep = a_first ? ja : jb, drop = a_first ? jb : ja;
+    const int drop_region = a_first ? rb : ra;
+    const auto& tk = std::get<TorusSegmentPrimitive>(primitives[keep].shape);
+    const auto& td = std::get<TorusSegmentPrimitive>(primitives[drop].shape);
+    const auto tubesAgree = [&](double x, double y) {
+      return std::max(x, y) <= params.max_continuation_ratio * std::min(x, y);
+    };
+    if (!tubesAgree(tk.minor_radius_m, td.minor_radius_m)) continue;
+    std::vector<Eigen::Vector3d> points;
+    std::vector<double> sigmas;
+    for (const auto* px : {&pa, &pb}) {
+      for (const std::size_t i : *px) {
+        points.push_back(image.point_F(i));
+        sigmas.push_back(pixelSigma(image, i, sigma_m));
+      }
+    }
+    const double fit_sigma = median(sigmas);
+    // The seed's sweep covers both regions' points (angles about the bend's axis).
+    TorusSegmentPrimitive seed = tk;
+    double theta0 = 0.0, theta1 = tk.sweep_rad;
+    const Eigen::Isometry3d X_TF = tk.X_FT.inverse();
+    for (const Eigen::Vector3d& q : points) {
+      const Eigen::Vector3d q_T = X_TF * q;
+      const double theta = std::atan2(q_T.y(), q_T.x());
+      theta0 = std::min(theta0, theta);
+      theta1 = std::max(theta1, theta);
+    }
+    setArc(seed, theta0 - params.sweep_margin_rad, theta1 + params.sweep_margin_rad);
+    const TorusFitResult fit = fitTorus(points, image.p_FS, fit_sigma, seed, params);
+    if (!fit.ok || !tubesAgree(fit.torus.minor_radius_m, tk.minor_radius_m) ||
+        !tubesAgree(fit.torus.minor_radius_m, td.minor_radius_m))
+      continue;
+    const double n = static_cast<double>(points.size());
+    const double rise = (n * fit.rms_m * fit.rms_m -
+                         static_cast<double>(primitives[keep].point_count) *
+                             primitives[keep].fit_rms_m * primitives[keep].fit_rms_m -
+                         static_cast<double>(primitives[drop].point_count) *
+                             primitives[drop].fit_rms_m * primitives[drop].fit_rms_m) /
+                        (fit_sigma * fit_sigma);
+    if (!(rise <= params.max_duplicate_error_sigma2)) continue;
+    Primitive& kept = primitives[keep];
+    kept.shape = fit.torus;
+    kept.fit_rms_m = fit.rms_m;
+    kept.point_count = points.size();
+    kept.sigma_radius_m = fit.sigma_minor_radius_m;
+    kept.sigma_axis_rad = fit.sigma_axis_rad;
+    kept.sigma_position_m = fit.sigma_position_m;
+    removed[drop] = 1;
+    merges.push_back({kept.id, primitives[drop].id, drop_region, rise});
+    pixels_of[primitives[keep].region].insert(pixels_of[primitives[keep].region].end(),
+                                              pixels_of[drop_region].begin(),
+                                              pixels_of[drop_region].end());
+  }
+  std::vector<Primitive> out;
+  for (std::size_t j = 0; j < primitives.size(); ++j) {
+    if (removed[j] == 0) out.push_back(std::move(primitives[j]));
+  }
+  primitives = std::move(out);
+  return merges;
 }
 
 }  // namespace artisan::modeling

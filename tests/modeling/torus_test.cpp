@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -484,6 +486,102 @@ TEST(BentCylinders, BadInputThrows) {
   bad.min_bent_halves_angle_rad = 0.0;
   EXPECT_THROW(replaceBentCylinders(prims, img, 0.01, labels, bad), Error);
   EXPECT_TRUE(replaceBentCylinders(prims, img, 0.01, labels, TorusParams{}).empty());
+}
+
+// One elbow in two regions, strips along its sweep (one each side of the bend plane), each
+// fitted by its own torus: merged into one torus of both regions' pixels.
+struct TwoHalves {
+  RangeImage img;
+  std::vector<int> labels;
+  std::vector<Primitive> prims;
+};
+
+TwoHalves elbowInTwoTori(const TorusSegmentPrimitive& truth, double second_tube_m) {
+  constexpr double kSigma_m = 0.005;
+  std::mt19937 rng(5);
+  const Eigen::Vector3d origin(0, 0, 1.5);
+  TwoHalves out;
+  out.img = imageOfTorus(truth, origin, {5, 0.15, 0.85}, 128, kSigma_m, rng, out.labels);
+  // Each pixel's angle about the tube's centre line; the strips split at its median.
+  const Eigen::Isometry3d X_TF = truth.X_FT.inverse();
+  const auto tubeAngle = [&](const Eigen::Vector3d& p_F) {
+    const Eigen::Vector3d p = X_TF * p_F;
+    return std::atan2(p.z(), std::hypot(p.x(), p.y()) - truth.major_radius_m);
+  };
+  std::vector<double> angles;
+  for (std::size_t i = 0; i < out.labels.size(); ++i) {
+    if (out.labels[i] == 0) angles.push_back(tubeAngle(out.img.point_F(i)));
+  }
+  std::nth_element(angles.begin(), angles.begin() + angles.size() / 2, angles.end());
+  const double split = angles[angles.size() / 2];
+  std::array<std::vector<Eigen::Vector3d>, 2> points;
+  for (std::size_t i = 0; i < out.labels.size(); ++i) {
+    if (out.labels[i] != 0) continue;
+    const Eigen::Vector3d p = out.img.point_F(i);
+    const int half = tubeAngle(p) < split ? 0 : 1;
+    out.labels[i] = half;
+    points[half].push_back(p);
+  }
+  for (int h = 0; h < 2; ++h) {
+    TorusSegmentPrimitive seed = truth;
+    seed.minor_radius_m = h == 0 ? 0.1 : second_tube_m;
+    const TorusFitResult fit = fitTorus(points[h], origin, kSigma_m, seed, TorusParams{});
+    Primitive p;
+    p.id = "tor-" + std::to_string(h + 1);
+    p.region = h;
+    p.shape = fit.ok ? fit.torus : seed;
+    p.point_count = points[h].size();
+    p.fit_rms_m = fit.ok ? fit.rms_m : kSigma_m;
+    out.prims.push_back(p);
+  }
+  return out;
+}
+
+TEST(DuplicateTori, OneElbowInTwoRegionsIsOneTorus) {
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(kPi / 6, Eigen::Vector3d::UnitZ()) *
+                          Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  const TorusSegmentPrimitive truth = elbow({5, 0, 1}, R, 0.3, 0.1, kPi / 2);
+  TwoHalves t = elbowInTwoTori(truth, 0.1);
+  const std::size_t n = t.prims[0].point_count + t.prims[1].point_count;
+  ASSERT_GE(t.prims[0].point_count, 40u);
+  ASSERT_GE(t.prims[1].point_count, 40u);
+  const auto merges = mergeDuplicateTori(t.prims, t.img, 0.005, t.labels, TorusParams{});
+  ASSERT_EQ(merges.size(), 1u);
+  EXPECT_EQ(merges[0].kept_id, t.prims[0].id);
+  EXPECT_EQ(merges[0].absorbed_region, merges[0].kept_id == "tor-1" ? 1 : 0);
+  EXPECT_LE(merges[0].error_increase_sigma2, TorusParams{}.max_duplicate_error_sigma2);
+  ASSERT_EQ(t.prims.size(), 1u);
+  EXPECT_EQ(t.prims[0].point_count, n);
+  const auto& torus = std::get<TorusSegmentPrimitive>(t.prims[0].shape);
+  std::printf("merged: %zu points, tube %.4f m, bend %.3f m, sweep %.2f rad, chi^2 rise %.1f\n", n,
+              torus.minor_radius_m, torus.major_radius_m, torus.sweep_rad,
+              merges[0].error_increase_sigma2);
+  // The tolerances of ARegionThatIsAllBendBecomesATorus.
+  EXPECT_NEAR(torus.minor_radius_m, 0.1, 0.005);
+  EXPECT_NEAR(torus.major_radius_m, 0.3, 0.03);
+  EXPECT_LT((torus.X_FT.translation() - truth.X_FT.translation()).norm(), 0.03);
+  EXPECT_NEAR(torus.sweep_rad, kPi / 2, 0.2);
+}
+
+TEST(DuplicateTori, TubesThatDisagreeStayTwoAndBadInputThrows) {
+  const Eigen::Matrix3d R(Eigen::AngleAxisd(-kPi / 2, Eigen::Vector3d::UnitY()));
+  const TorusSegmentPrimitive truth = elbow({5, 0, 1}, R, 0.3, 0.1, kPi / 2);
+  TwoHalves t = elbowInTwoTori(truth, 0.1);
+  // The second torus's tube 1.5 times the first's: no merge is tried.
+  std::get<TorusSegmentPrimitive>(t.prims[1].shape).minor_radius_m = 0.15;
+  EXPECT_TRUE(mergeDuplicateTori(t.prims, t.img, 0.005, t.labels, TorusParams{}).empty());
+  EXPECT_EQ(t.prims.size(), 2u);
+  TorusParams off;
+  off.enabled = false;
+  t = elbowInTwoTori(truth, 0.1);
+  EXPECT_TRUE(mergeDuplicateTori(t.prims, t.img, 0.005, t.labels, off).empty());
+  EXPECT_EQ(t.prims.size(), 2u);
+  TorusParams bad;
+  bad.max_duplicate_error_sigma2 = 0.0;
+  EXPECT_THROW(mergeDuplicateTori(t.prims, t.img, 0.005, t.labels, bad), Error);
+  EXPECT_THROW(mergeDuplicateTori(t.prims, t.img, 0.0, t.labels, TorusParams{}), Error);
+  std::vector<int> short_labels(t.labels.begin(), t.labels.end() - 1);
+  EXPECT_THROW(mergeDuplicateTori(t.prims, t.img, 0.005, short_labels, TorusParams{}), Error);
 }
 
 }  // namespace

@@ -125,6 +125,8 @@ struct ModelResult {
   /// What replaceBentCylinders decided for each cylinder it tested (its tori and quadrics are
   /// in primitives, in the cylinders' places).
   std::vector<BentCylinderDecision> bent_cylinders;
+  /// Tori of one elbow merged (mergeDuplicateTori, right after replaceBentCylinders).
+  std::vector<TorusMerge> torus_merges;
   /// What the elbow search decided for each elbow joint (accepted tori are in primitives).
   std::vector<TorusDecision> torus_decisions;
   std::size_t torus_segments = 0;  ///< accepted torus segments

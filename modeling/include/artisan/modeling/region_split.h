@@ -168,8 +168,7 @@ std::optional<MergeBackoff> undoWorstQuadricMerge(const GridMesh& mesh,
 struct StripJoinParams {
   /// Off by default (`artisan model --strip-joins`). Measured on the 45 scans of
   /// docs/accuracy.md section 13: measurable pipes found 145 -> 149, false cylinders 6 -> 7,
-  /// false tori 1 -> 2; and on tests/e2e/bend.yaml seed 3 a bend in three regions becomes two
-  /// tori of one elbow (the joined strips' and the third's), which the default must not.
+  /// false tori 1 -> 2 (generated cell 2: a pipe's strip joined with its elbow's).
   bool enabled = false;
   /// Regions with fewer points take no part (QuadricSegmentationParams::min_patch_points, the
   /// quadric graph's). >= 3.

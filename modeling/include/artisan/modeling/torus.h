@@ -125,6 +125,10 @@ struct TorusParams {
   /// only be found bent (fitTorus needs min_points), not replaced by a torus. Measured: 40
   /// instead left generated cell 8's 31-pixel elbow cylinder (halves 24.5 degrees apart).
   std::size_t min_bent_cylinder_points = 30;
+  /// mergeDuplicateTori: the largest rise in chi^2 (sigma^2 units) of two tori fitted as one.
+  /// Default 26.1, the 99.9% quantile of chi^2 with 8 degrees of freedom (a torus segment's
+  /// parameters: centre, bend normal, both radii, both ends of the sweep). > 0.
+  double max_duplicate_error_sigma2 = 26.1;
 };
 
 /// The range at which the ray from `origin` along unit `u` first meets the tube of `torus`
@@ -214,6 +218,31 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
                                                        const RangeImage& image, double sigma_m,
                                                        const std::vector<int>& labels,
                                                        const TorusParams& params);
+
+/// One elbow in two tori: the torus `absorbed_id` (its region `absorbed_region`) was merged
+/// into `kept_id`, refitted on both regions' pixels.
+struct TorusMerge {
+  std::string kept_id;
+  std::string absorbed_id;
+  int absorbed_region = -1;
+  /// (n rms^2 - n_a rms_a^2 - n_b rms_b^2) / sigma^2 of the merge, along the rays.
+  double error_increase_sigma2 = 0.0;
+};
+
+/// Tori of one elbow: a bend that the quadric stage left in two regions (strips along its
+/// sweep, each a "cylinder" along its chord) becomes two tori in replaceBentCylinders. Each
+/// pair of torus segments with regions (>= 0) that touch in the image (4-neighbour pixels of
+/// `labels`) and whose tubes agree within max_continuation_ratio is fitted as one (fitTorus on
+/// both regions' pixels, from the torus of more pixels); the pair is merged into that torus
+/// when the union's torus passes its own tests, its tube stays within max_continuation_ratio
+/// of both, and it explains both as well as the two do apart: the rise in chi^2 along the
+/// rays, at the pixels' median noise, within max_duplicate_error_sigma2. The absorbed
+/// primitive is removed; the caller relabels its region. Throws artisan::Error on invalid
+/// params, sigma_m <= 0 or labels of the wrong size.
+std::vector<TorusMerge> mergeDuplicateTori(std::vector<Primitive>& primitives,
+                                           const RangeImage& image, double sigma_m,
+                                           const std::vector<int>& labels,
+                                           const TorusParams& params);
 
 /// What findTorusSegments decided for each elbow joint.
 struct TorusDecision {
