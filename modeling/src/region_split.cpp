@@ -506,6 +506,8 @@ std::vector<StripJoin> joinStripsIntoCylinders(
                        params.min_boundary_edges);
   ARTISAN_THROW_UNLESS(params.max_probes >= 0, "strip joins: max_probes must be >= 0, got ",
                        params.max_probes);
+  ARTISAN_THROW_UNLESS(sigma_m > 0.0 && std::isfinite(sigma_m),
+                       "strip joins: sigma_m must be > 0, got ", sigma_m);
   ARTISAN_THROW_UNLESS(params.max_error_increase_sigma2 > 0.0,
                        "strip joins: max_error_increase_sigma2 must be > 0, got ",
                        params.max_error_increase_sigma2);

@@ -248,6 +248,9 @@ TEST(StripJoins, DisabledChangesNothingAndBadInputThrows) {
   bad = on();
   bad.min_boundary_edges = 0;
   EXPECT_THROW(join(f, e, bad), Error);
+  EXPECT_THROW(
+      joinStripsIntoCylinders(f.mesh, f.planar, f.quadrics, e, f.averaged, 0.0, {}, {}, on()),
+      Error);
   QuadricSegmentation wrong = f.quadrics;
   wrong.labels.pop_back();
   EXPECT_THROW(

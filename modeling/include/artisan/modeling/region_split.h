@@ -200,7 +200,8 @@ struct StripJoin {
 /// a pair whose union is flat, isFlatPatchSet, is not tried), `averaged` the
 /// unsmoothed averaged image (its sigma_px, else sigma_m, weighs the points). Joined regions are
 /// left empty in `quadrics` (their labels moved to the survivor); the caller extracts again.
-/// Throws artisan::Error on out-of-range parameters or labels that do not match the mesh.
+/// Throws artisan::Error on out-of-range parameters, sigma_m <= 0 or labels that do not match
+/// the mesh.
 std::vector<StripJoin> joinStripsIntoCylinders(
     const GridMesh& mesh, const PlanarSegmentation& planar, QuadricSegmentation& quadrics,
     const Extraction& extraction, const RangeImage& averaged, double sigma_m,
