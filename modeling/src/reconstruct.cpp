@@ -409,16 +409,29 @@ ModelResult reconstruct(const std::vector<OrganizedScan>& frames,
   if (params.torus.enabled) {
     out.bent_cylinders =
         replaceBentCylinders(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
+    std::vector<std::string> ids_before;
+    for (const Primitive& p : out.primitives) ids_before.push_back(p.id);
     out.torus_merges =
         mergeDuplicateTori(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);
-    for (const TorusMerge& m : out.torus_merges) {
-      int kept_region = -1;
-      for (const Primitive& p : out.primitives) {
-        if (p.id == m.kept_id) kept_region = p.region;
+    if (!out.torus_merges.empty()) {
+      // The absorbed tori's regions and support reports (indexed by primitive) follow the
+      // tori that absorbed them.
+      std::unordered_map<std::string, std::size_t> index_of;
+      for (std::size_t j = 0; j < out.primitives.size(); ++j) index_of[out.primitives[j].id] = j;
+      std::unordered_map<std::string, std::string> kept_of;
+      for (const TorusMerge& m : out.torus_merges) {
+        kept_of[m.absorbed_id] = m.kept_id;
+        const int kept_region = out.primitives[index_of.at(m.kept_id)].region;
+        for (int& l : quadric.labels) {
+          if (l == m.absorbed_region) l = kept_region;
+        }
       }
-      for (int& l : quadric.labels) {
-        if (l == m.absorbed_region) l = kept_region;
+      std::vector<std::size_t> new_index(ids_before.size());
+      for (std::size_t j = 0; j < ids_before.size(); ++j) {
+        const auto k = kept_of.find(ids_before[j]);
+        new_index[j] = index_of.at(k == kept_of.end() ? ids_before[j] : k->second);
       }
+      remapSupport(out.support_refinements, new_index, out.primitives);
     }
     out.torus_decisions =
         findTorusSegments(out.primitives, averaged, out.sigma_m, quadric.labels, params.torus);

@@ -109,3 +109,32 @@ TEST(Elbow, ALoneBendIsATorusNotACylinder) {
 }
 
 }  // namespace
+
+// The lone bend of seed 3 with --strip-joins: the quadric stage leaves it in three regions, the
+// joined strips (82 points) and the rest (86) each become a torus of the one elbow, and
+// mergeDuplicateTori fits them as one (measured: tube +1.1 mm, bend radius -4.5 mm; the 86
+// points alone gave +39 mm). Asserted: one torus, found within the tolerances above, no
+// false torus or cylinder, and the elbow one region of the segmentation (Hoover correct).
+TEST(Elbow, OneElbowInTwoRegionsIsOneTorus) {
+  artisan::e2e::ChainRun chain;
+  artisan::e2e::scanModelEvalScene(std::string(ARTISAN_SOURCE_DIR) + "/tests/e2e/bend.yaml",
+                                   "bend_merge", "--frames 16 --noise 0.02 --seed 3",
+                                   "--strip-joins --segmentation {dir}/seg.pgm",
+                                   "--segmentation {dir}/seg.pgm", chain);
+  ASSERT_FALSE(chain.eval.is_null());
+  const nlohmann::json& report = chain.eval;
+  ASSERT_EQ(report.at("tori").size(), 1u);
+  const auto& bend = report["tori"][0];
+  ASSERT_TRUE(bend.at("found").get<bool>());
+  EXPECT_LT(std::abs(bend.at("minor_radius_error_m").get<double>()), kMinorRadiusTol_m);
+  EXPECT_LT(std::abs(bend.at("major_radius_error_m").get<double>()), 0.06);
+  EXPECT_TRUE(report.at("false_tori").empty()) << report["false_tori"];
+  EXPECT_TRUE(report.at("false_cylinders").empty()) << report["false_cylinders"];
+  std::ifstream in(chain.dir / "world.json");
+  const nlohmann::json world = nlohmann::json::parse(in);
+  int tori = 0;
+  for (const auto& p : world.at("primitives")) tori += p.at("type") == "torus_segment";
+  EXPECT_EQ(tori, 1);
+  EXPECT_EQ(report.at("hoover").at("correct").get<int>(),
+            report.at("hoover").at("truth_regions").get<int>());
+}
