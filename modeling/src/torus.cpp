@@ -296,6 +296,21 @@ void validate(const TorusParams& p) {
       "torus: max_rms_sigma, min_gain and huber_sigma must be > 0 and "
       "max_iterations >= 1; got ",
       p.max_rms_sigma, ", ", p.min_gain, ", ", p.huber_sigma, ", ", p.max_iterations);
+  ARTISAN_THROW_UNLESS(p.max_duplicate_error_sigma2 > 0,
+                       "torus: max_duplicate_error_sigma2 must be > 0, got ",
+                       p.max_duplicate_error_sigma2);
+}
+
+/// The checks every search over a labelled image shares: a noise, labels for every pixel
+/// (or none, where `labels_optional`), valid params.
+void validateImageSearch(const char* who, const RangeImage& image, double sigma_m,
+                         const std::vector<int>& labels, const TorusParams& params,
+                         bool labels_optional) {
+  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m), who, ": sigma_m must be > 0, got ",
+                       sigma_m);
+  ARTISAN_THROW_UNLESS((labels_optional && labels.empty()) || labels.size() == image.size(), who,
+                       ": ", labels.size(), " labels for an image of ", image.size(), " pixels");
+  validate(params);
 }
 
 /// Angle of p_F about the torus' z_T from x_T, unwrapped about `mid`.
@@ -783,12 +798,7 @@ std::vector<TorusDecision> findTorusSegments(std::vector<Primitive>& primitives,
                                              const RangeImage& image, double sigma_m,
                                              const std::vector<int>& labels,
                                              const TorusParams& params) {
-  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
-                       "findTorusSegments: sigma_m must be > 0, got ", sigma_m);
-  ARTISAN_THROW_UNLESS(labels.empty() || labels.size() == image.size(),
-                       "findTorusSegments: ", labels.size(), " labels for an image of ",
-                       image.size(), " pixels");
-  validate(params);
+  validateImageSearch("findTorusSegments", image, sigma_m, labels, params, true);
   std::vector<TorusDecision> decisions;
   if (!params.enabled) return decisions;
   int next_id = nextNumber(primitives, "tor-");
@@ -1175,11 +1185,7 @@ std::vector<BentCylinderDecision> replaceBentCylinders(std::vector<Primitive>& p
                                                        const RangeImage& image, double sigma_m,
                                                        const std::vector<int>& labels,
                                                        const TorusParams& params) {
-  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
-                       "replaceBentCylinders: sigma_m must be > 0, got ", sigma_m);
-  ARTISAN_THROW_UNLESS(labels.size() == image.size(), "replaceBentCylinders: ", labels.size(),
-                       " labels for an image of ", image.size(), " pixels");
-  validate(params);
+  validateImageSearch("replaceBentCylinders", image, sigma_m, labels, params, false);
   std::vector<BentCylinderDecision> decisions;
   if (!params.enabled || !params.replace_bent_cylinders) return decisions;
   int next_id = nextNumber(primitives, "tor-");
@@ -1409,14 +1415,7 @@ std::vector<TorusMerge> mergeDuplicateTori(std::vector<Primitive>& primitives,
                                            const RangeImage& image, double sigma_m,
                                            const std::vector<int>& labels,
                                            const TorusParams& params) {
-  ARTISAN_THROW_UNLESS(sigma_m > 0 && std::isfinite(sigma_m),
-                       "mergeDuplicateTori: sigma_m must be > 0, got ", sigma_m);
-  ARTISAN_THROW_UNLESS(labels.size() == image.size(), "mergeDuplicateTori: ", labels.size(),
-                       " labels for an image of ", image.size(), " pixels");
-  validate(params);
-  ARTISAN_THROW_UNLESS(params.max_duplicate_error_sigma2 > 0,
-                       "torus: max_duplicate_error_sigma2 must be > 0, got ",
-                       params.max_duplicate_error_sigma2);
+  validateImageSearch("mergeDuplicateTori", image, sigma_m, labels, params, false);
   std::vector<TorusMerge> merges;
   if (!params.enabled) return merges;
   std::map<int, std::size_t> torus_of_region;
